@@ -22,7 +22,10 @@ plugins:
 generator: {name: procedural, params: {}}
 ranker: {name: physical, params: {}}
 stability: {name: piqp, params: {}}
-sequencer: {name: disassembly, params: {time_budget_s: 20.0}}
+# The sequencer asks only what the GP4 cell's arms can do: a press on one stud where a brick
+# is held by one (its lever tool), pushes from below no lower than layer 7 (docs/sequence.md).
+sequencer: {name: disassembly, params: {time_budget_s: 20.0, small_press: true,
+                                        support_from_below_min_layer: 7}}
 allocator: {name: milp, params: {supply_mode: single}}   # stations: see docs/workcell.md
 motion_planner: {name: rrtconnect, params: {}}
 scheduler: {name: tpg, params: {}}

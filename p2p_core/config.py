@@ -85,7 +85,8 @@ class P2PConfig(_Strict):
     ranker: PluginChoice | None = _default("physical")
     stability: PluginChoice | None = _default("piqp")
     sequencer: PluginChoice | None = Field(
-        default_factory=lambda: PluginChoice(name="disassembly", params={"time_budget_s": 20.0})
+        default_factory=lambda: PluginChoice(name="disassembly", params={
+            "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7})
     )
     # Single supply bricks until the motion planner and the twin restock stations between
     # picks of one slot (see docs/workcell.md): a design too big for the bands then ends as

@@ -44,7 +44,7 @@ robots:
     supply_edge: x_max
     tcp_beyond_flange_m: 0.183
 handover:
-  point_m: [0.44, 0.0, 0.33]       # the brick's bottom centre during a tool-to-tool handover
+  point_m: [0.44, -0.16, 0.33]     # the brick's bottom centre during a tool-to-tool handover
 relay:                             # where one arm sets a brick down for the other
   x_stud: 24
   y_stud: 1

@@ -12,14 +12,15 @@ The *contact sets* of a target say what may touch while a skill works on it (eve
 else keeps the clearance margins):
 
 - the **held brick** may touch the bricks it slides past or is pressed onto: every brick one
-  layer below, in or above the target's layer whose footprint touches the target's, except
-  the bricks in the way of the insertion (above the target for a brick pressed down, below
-  it for one pressed up), and the plate (and the table 3.2 mm under it) for a target on the
-  plate;
-- the **tool** may touch the target and every brick within one stud of it, two layers down
-  to two layers up, and the plate: the cell's tool is a 30 mm square column, wider than the
-  real lever, that hangs over the studs around the target and leans with the twist (APEX-MR
-  likewise allows its tool to touch the target, side and above bricks).
+  layer below the target, in its layer, or any number of layers above it (it comes down its
+  column past them) whose footprint touches the target's, except the bricks in the way of
+  the insertion (over the target for a brick pressed down; mirrored for one pressed up),
+  and the plate (and the table 3.2 mm under it) for a target on the plate;
+- the **tool** may touch the target and every brick within two studs of it, two layers down
+  to two layers up, and the plate: the cell's tool (a 30 mm column ending in a 16 mm tip,
+  wider than the real lever) hangs over the studs around the target and leans with the
+  twist (APEX-MR likewise allows its tool to touch the target, side and above bricks). The
+  sequencer keeps taller bricks out of that reach (``tool_side_studs``, docs/sequence.md).
 
 A brick that blocks the insertion is therefore still caught by the held brick's check.
 """
@@ -82,7 +83,7 @@ def relay_footprint(relay: RelaySpec, brick: Brick) -> Footprint:
     return relay.x_stud, relay.y_stud, 0, h, w
 
 
-TOOL_GAP_STUDS = 1
+TOOL_GAP_STUDS = 2
 TOOL_LAYERS = 2
 
 
@@ -98,12 +99,14 @@ def held_touches(target: Footprint, other: Footprint,
                  pressed_down: bool) -> bool:
     """``other`` touches the brick being inserted at ``target`` without blocking it."""
     dz = other[2] - target[2]
-    if abs(dz) > 1:
+    if not pressed_down:
+        dz = -dz  # from below, the brick comes up its column past the bricks under it
+    if dz < -1:
         return False
     ox, oy = _overlaps(target, other)
     if ox < 0 or oy < 0:
         return False
-    in_the_way = ox > 0 and oy > 0 and dz == (1 if pressed_down else -1)
+    in_the_way = ox > 0 and oy > 0 and dz >= 1
     return not in_the_way
 
 

@@ -211,7 +211,8 @@ def with_tool_length(chain: KinematicChain, flange_link: str, length_m: float, w
     The fixed joints from the flange to the tip must run straight along z (no rotation, no
     sideways offset). The tip joint moves by the change, and the collision shapes of the link
     it hangs from (the tool) grow or shrink along z from their flange-side end, so the tool
-    still reaches its centre point. Everything else (sensor, wrist) stays as written.
+    still reaches its centre point (a tool of several shapes keeps its tip's length: the tip
+    moves, the others stretch). Everything else (sensor, wrist) stays as written.
     """
     index = next((k for k, s in enumerate(chain.segments) if s.child_link == flange_link), None)
     if index is None:
@@ -234,10 +235,34 @@ def with_tool_length(chain: KinematicChain, flange_link: str, length_m: float, w
     tool_link = chain.segments[-2].child_link if len(chain.segments) > 1 else chain.base_link
     shapes = dict(chain.shapes)
     if tool_link != flange_link and tool_link in shapes:
-        shapes[tool_link] = tuple(_stretched(shape, change, where) for shape in shapes[tool_link])
+        shapes[tool_link] = _retooled(shapes[tool_link], change, where)
     return KinematicChain.from_segments(name=chain.name, base_link=chain.base_link,
                                         segments=segments, shapes=shapes,
                                         meshes_skipped=chain.meshes_skipped)
+
+
+def _retooled(shapes: tuple[CollisionShape, ...], change: float, where: str
+              ) -> tuple[CollisionShape, ...]:
+    """A tool of one shape stretches; of several, the one reaching farthest (its tip) keeps
+    its length and moves with the centre point, and the others stretch."""
+    if len(shapes) == 1:
+        return (_stretched(shapes[0], change, where),)
+    reach = [float(s.origin[2, 3]) + _half_length(s) for s in shapes]
+    tip = int(np.argmax(reach))
+    return tuple(_shifted(s, change) if k == tip else _stretched(s, change, where)
+                 for k, s in enumerate(shapes))
+
+
+def _half_length(shape: CollisionShape) -> float:
+    if shape.kind == "sphere":
+        return float(shape.size[0])
+    return float(shape.size[2 if shape.kind == "box" else 1]) / 2.0
+
+
+def _shifted(shape: CollisionShape, change: float) -> CollisionShape:
+    origin = shape.origin.copy()
+    origin[2, 3] += change
+    return CollisionShape(shape.kind, shape.size, origin)
 
 
 def _stretched(shape: CollisionShape, change: float, where: str) -> CollisionShape:

@@ -165,6 +165,15 @@ def tool_frame(point: Array, inward_xy: Array, hold: Hold) -> Array:
     return frame
 
 
+def part_contact(part: tuple[int, int], grasp: Grasp, hold: Hold, plate: PlateSpec) -> Array:
+    """The tool pose at contact in the brick's own frame (origin at its bottom centre, x
+    along the short side, z up): where a grasp holds a brick wherever the brick is."""
+    point, normal = grasp_point_part(part[0], part[1], grasp)
+    z = plate.brick_height_m if hold == "top" else 0.0
+    xy = point * plate.stud_pitch_m
+    return tool_frame(np.array([xy[0], xy[1], z]), normal, hold)
+
+
 def grasp_frame(plate: PlateFrame, brick: BrickPose, grasp: Grasp, hold: Hold) -> Array:
     """Tool pose at contact for ``grasp`` on ``brick``: top face (top hold) or bottom face."""
     point_part, normal_part = grasp_point_part(brick.short, brick.long, grasp)

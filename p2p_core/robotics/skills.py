@@ -72,7 +72,7 @@ def skill_patterns(geometry: SkillGeometry) -> dict[ManipulationSkill, SkillPatt
         "support_top": SkillPattern("support_top", "top", from_above[:3]),
         "support_bottom": SkillPattern("support_bottom", "bottom", from_below[:3]),
         "handover_receive": SkillPattern("handover_receive", "bottom", (
-            WaypointSpec("approach", back_m=approach), WaypointSpec("hold"))),
+            WaypointSpec("approach", lift_m=-approach), WaypointSpec("hold"))),
     }
     return patterns
 

@@ -5,6 +5,7 @@
 """
 
 from p2p_core.sequencing.plan import pillar_of, sequence_design
+from p2p_core.sequencing.relations import ToolSide
 from p2p_core.sequencing.replay import ReplayProblem, ReplayReport, replay_sequence
 from p2p_core.sequencing.search import DisassemblySearch, SearchSettings
 
@@ -13,6 +14,7 @@ __all__ = [
     "ReplayProblem",
     "ReplayReport",
     "SearchSettings",
+    "ToolSide",
     "pillar_of",
     "replay_sequence",
     "sequence_design",

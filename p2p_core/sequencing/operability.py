@@ -103,7 +103,7 @@ def _dist(a: tuple[float, float], b: tuple[float, float]) -> float:
 
 def skills(rel: Relations, index: int, present: int) -> Skills:
     """Which skills have a free tool path for ``index`` in ``present``."""
-    down = not rel.over[index] & present
+    down = not (rel.over[index] | rel.beside_above[index]) & present
     up = (rel.z[index] > 0 and not rel.near_under[index] & present
           and bool(rel.carries[index] & present))
     return Skills(down=down, up=up)

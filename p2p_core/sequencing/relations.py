@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
-from p2p_core.bricks import BrickDesign
+from p2p_core.bricks import Brick, BrickDesign
 
 Cell = tuple[int, int, int]
 Column = tuple[int, int]
@@ -43,6 +43,10 @@ class Relations:
       higher / lower layer (what a tool coming straight down from above would hit / what
       stands in the columns under ``b``); ``near_under[b]``: those of them within
       ``clearance`` layers below ``b`` (the room a place-up tool needs under it).
+    - ``beside_above[b]``: bricks beside ``b``'s columns, within ``tool_side.studs`` of its
+      footprint, more than ``tool_side.layers`` above it: the tool is wider than the brick,
+      and it comes down beside them to the press. (From below, the tool comes in level,
+      under the brick; allocation and motion planning judge that approach.)
     - ``column_owners[b][k]``: for the ``k``-th cell ``(i, j)`` of ``b``, the owner of
       ``(i, j, z)`` for ``z`` from ``b``'s layer - 1 down to 0 (``EMPTY`` where no brick is).
     """
@@ -60,6 +64,7 @@ class Relations:
     over: tuple[int, ...]
     under: tuple[int, ...]
     near_under: tuple[int, ...]
+    beside_above: tuple[int, ...]
     clearance: int
     column_owners: tuple[tuple[tuple[int, ...], ...], ...]
     solid_below: tuple[bool, ...]
@@ -86,8 +91,19 @@ class Relations:
         return self.tops.get((i, j), -1)
 
 
+@dataclass(frozen=True)
+class ToolSide:
+    """How far a press tool from above reaches beside the brick it presses: ``studs`` around
+    the footprint (0: the tool is no wider than the brick), and the layers above it within
+    which bricks there are passed by its contact allowance."""
+
+    studs: int = 0
+    layers: int = 2
+
+
 def build_relations(
-    design: BrickDesign, clearance: int = 1, support_min_layer: int = 0
+    design: BrickDesign, clearance: int = 1, support_min_layer: int = 0,
+    tool_side: ToolSide = ToolSide(),
 ) -> Relations:
     bricks = design.bricks
     n = len(bricks)
@@ -119,6 +135,7 @@ def build_relations(
         under.append(mask_of(o for col in columns for o in col if o != EMPTY))
         near_under.append(mask_of(o for col in columns for o in col[:clearance] if o != EMPTY))
         solid_below.append(all(o != EMPTY for col in columns for o in col))
+    beside_above = _beside_above(bricks, footprint, owner, tool_side)
     fixed = mask_of(i for i, b in enumerate(bricks) if b.fixed)
     base = mask_of(i for i, b in enumerate(bricks) if b.z == 0 or b.fixed)
     return Relations(
@@ -135,6 +152,7 @@ def build_relations(
         over=tuple(over),
         under=tuple(under),
         near_under=tuple(near_under),
+        beside_above=beside_above,
         clearance=clearance,
         support_min_layer=support_min_layer,
         column_owners=tuple(column_owners),
@@ -142,6 +160,27 @@ def build_relations(
         top_down=tuple(sorted(range(n), key=lambda k: -bricks[k].z)),
         tops=tops,
     )
+
+
+def _beside_above(bricks: tuple[Brick, ...], footprint: tuple[tuple[Column, ...], ...],
+                  owner: dict[Cell, int], tool: ToolSide) -> tuple[int, ...]:
+    above = [0] * len(bricks)
+    if tool.studs <= 0:
+        return tuple(above)
+    by_column: dict[Column, list[tuple[int, int]]] = {}
+    for (i, j, z), who in owner.items():
+        by_column.setdefault((i, j), []).append((z, who))
+    g = tool.studs
+    for index, brick in enumerate(bricks):
+        own = set(footprint[index])
+        for i in range(brick.x - g, brick.x + brick.h + g):
+            for j in range(brick.y - g, brick.y + brick.w + g):
+                if (i, j) in own:
+                    continue
+                for z, who in by_column.get((i, j), ()):
+                    if z > brick.z + tool.layers:
+                        above[index] |= 1 << who
+    return tuple(above)
 
 
 def _owners_mask(owner: dict[Cell, int], cells: Iterable[Cell], me: int) -> int:

@@ -6,8 +6,9 @@ search's shortcuts shows up here. For every step it checks:
 
 - the order places every movable brick exactly once and no fixed brick;
 - the skill's tool volume is free: nothing above the brick's footprint for place-down; for
-  place-up nothing in the layers right below it (and not on the plate); the press lies on
-  the brick;
+  place-up nothing in the layers right below it (and not on the plate); with a tool wider
+  than the brick (``tool_side_studs``), nothing beside it more than ``tool_side_layers``
+  above it for place-down; the press lies on the brick;
 - a bottom support stands in an empty column from the plate up to a brick; a top support sits
   on a brick with nothing above it (and off the footprint being pressed from above);
 - place-up has a support from the top over an unbroken stack above the press cell;
@@ -58,6 +59,8 @@ def replay_sequence(
     press_mass_kg: float = 2.2,
     place_up_clearance_layers: int = 1,
     stability_every: int = 1,
+    tool_side_studs: int = 0,
+    tool_side_layers: int = 2,
 ) -> ReplayReport:
     """Every problem of ``sequence`` for ``design``.
 
@@ -66,6 +69,7 @@ def replay_sequence(
     full replay would take minutes.
     """
     replay = _Replay(design, checker, press_mass_kg, place_up_clearance_layers, stability_every)
+    replay.tool_side = (tool_side_studs, tool_side_layers)
     replay.run(sequence)
     return ReplayReport(ok=not replay.problems, problems=tuple(replay.problems),
                         evaluations=replay.evaluations)
@@ -82,6 +86,7 @@ class _Replay:
         self.mass = mass
         self.problems: list[ReplayProblem] = []
         self.evaluations = 0
+        self.tool_side = (0, 2)
 
     def fail(self, step: int, brick: int, check: str, detail: str) -> None:
         self.problems.append(ReplayProblem(step, brick, check, detail))
@@ -140,6 +145,7 @@ class _Replay:
                  for j in range(step.press_y, step.press_y + step.press_w)]
         if not set(press) <= footprint:
             self.fail(number, me, "press", f"press footprint {press} is not on the brick")
+        self._tool_side(number, step, brick, cells)
         if step.skill == "place_down":
             if step.press_side != "top":
                 self.fail(number, me, "press", "place-down presses the top")
@@ -165,6 +171,22 @@ class _Replay:
         if not column_ok:
             self.fail(number, me, "support",
                       "the top support is not on an unbroken stack above the press cell")
+
+    def _tool_side(self, number: int, step: AssemblyStep, brick: Brick,
+                   cells: dict[Cell, int]) -> None:
+        studs, layers = self.tool_side
+        if studs <= 0 or step.skill != "place_down":
+            return
+        footprint = set(_footprint(brick))
+        blockers = {b for (i, j, z), b in cells.items()
+                    if (i, j) not in footprint
+                    and brick.x - studs <= i < brick.x + brick.h + studs
+                    and brick.y - studs <= j < brick.y + brick.w + studs
+                    and z > brick.z + layers}
+        if blockers:
+            self.fail(number, step.brick, "tool room",
+                      f"bricks {sorted(blockers)} beside it stand more than {layers} layers "
+                      "above it, where the tool comes down")
 
     def _support_room(self, number: int, step: AssemblyStep, brick: Brick, support: Support,
                       cells: dict[Cell, int]) -> None:

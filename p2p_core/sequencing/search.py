@@ -41,7 +41,7 @@ from p2p_core.sequencing.operability import (
     support_candidates,
     top_support_over,
 )
-from p2p_core.sequencing.relations import Relations, bits, build_relations, mask_of
+from p2p_core.sequencing.relations import Relations, ToolSide, bits, build_relations, mask_of
 from p2p_core.sequencing.static import StaticJudge
 from p2p_core.sequencing.substructure import touching
 
@@ -65,6 +65,8 @@ class SearchSettings:
     # Also press with a 1x1 footprint (the full press mass on one stud) where no 1x2 press
     # rests on the brick at both studs. Off by default: the reference model is the 1x2.
     small_press: bool = False
+    # The press tool's reach beside the brick (0 studs: no wider than the brick).
+    tool_side: ToolSide = field(default_factory=ToolSide)
 
 
 @dataclass(frozen=True)
@@ -151,7 +153,7 @@ class DisassemblySearch:
         self.settings = settings or SearchSettings()
         self.rel: Relations = build_relations(
             design, self.settings.place_up_clearance_layers,
-            self.settings.support_from_below_min_layer,
+            self.settings.support_from_below_min_layer, self.settings.tool_side,
         )
         self.evaluator = Evaluator(design, checker)
         self.static = StaticJudge(self.rel, self.evaluator, self.settings.column_argument)

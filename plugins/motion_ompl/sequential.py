@@ -64,6 +64,7 @@ from p2p_plugins.motion_ompl.timing import (
 )
 
 PERCEPTION = ("detect_pick", "detect_place", "detect_anomaly", "detect_error")
+FROM_ABOVE = ("pick", "place_down", "handover", "support_top")
 SUPPORTS = ("support_top", "support_bottom")
 EVENT_WAYPOINTS = ("down", "up")
 WAYPOINT_TOLERANCE_M = 0.001
@@ -83,6 +84,7 @@ class Settings:
     rrt_range_rad: float = 0.6
     timing: str = "auto"  # auto: closed form for straight paths, toppra otherwise
     back_off_m: float = 0.08
+    entry_lifts_m: tuple[float, ...] = (0.01, 0.02, 0.03, 0.05, 0.08)
 
 
 class PlanFailure(Exception):
@@ -222,6 +224,7 @@ class SequentialPlanner:
         contacts = self._contacts(call, qs)
         self._retreat(call)
         self._make_way(call, qs, contacts)
+        qs, names = self._clear_entry(call, qs, names, contacts)
         self._transit(call, qs[0], names[0], contacts.arms)
         for k in range(1, len(qs)):
             event = contacts.event if names[k] == contacts.event_at else None
@@ -229,6 +232,8 @@ class SequentialPlanner:
                            contacts, event)
         if call.skill in SUPPORTS:
             self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts)
+        else:
+            self._clear_exit(call, names[-1], contacts)
 
     def _make_way(self, call: SkillCall, qs: list[Array], contacts: _Contacts) -> None:
         """The other arm, idle where its last skill left it, may stand where this skill must
@@ -250,6 +255,66 @@ class SequentialPlanner:
                 continue  # something else is in the way: the skill's own checks say what
             self._transit(previous, home, "home", frozenset(), message="makes way for "
                           f"skill {call.id} of arm {self.plan.arms[arm]}")
+
+    def _clear_entry(self, call: SkillCall, qs: list[Array], names: list[str],
+                     contacts: _Contacts) -> tuple[list[Array], list[str]]:
+        """The free transit ends at the skill's first waypoint, which keeps the full margins.
+        A fixed approach offset can leave it within them: a brick pressed down beside a
+        neighbour one layer up (the held brick passes 1 mm over that neighbour's top), or a
+        level tool backed out from under a brick so far that the arm folds into itself.
+        From above, the transit then ends at a ``clear`` pose straight above the approach,
+        and a straight move with the skill's contacts allowed goes down into it; from below,
+        the approach moves nearer the next waypoint."""
+        if call.role == "receive" or len(qs) < 2:
+            return qs, names
+        self._scene(call.arm, _Contacts(tool=contacts.arms, held=contacts.arms))
+        if self.world.valid(call.arm, qs[0]):
+            return qs, names
+        if call.skill in FROM_ABOVE:
+            q = self._free_pose(call.arm, qs[0], self._lifts(+1.0))
+            return ([q, *qs], ["clear", *names]) if q is not None else (qs, names)
+        robot = self.cell.arms[call.arm]
+        toward = robot.fk_world(qs[1])[:3, 3] - robot.fk_world(qs[0])[:3, 3]
+        q = self._free_pose(call.arm, qs[0], [toward * f for f in (0.25, 0.5, 0.75)])
+        return ([q, *qs[1:]], names) if q is not None else (qs, names)
+
+    def _clear_exit(self, call: SkillCall, last: str, contacts: _Contacts) -> None:
+        """Likewise out of a skill: where its last waypoint is within the margins, the tool
+        first moves straight out, contacts allowed, to a pose that keeps them: up from a
+        skill from above; back along its axis and down from under a brick."""
+        arm = call.arm
+        if call.role == "receive":
+            return
+        q = self.q[arm]
+        self._scene(arm, _Contacts(tool=contacts.arms, held=contacts.arms))
+        if self.world.valid(arm, q):
+            return
+        if call.skill in FROM_ABOVE:
+            moves = self._lifts(+1.0)
+        else:
+            axis = self.cell.arms[arm].fk_world(q)[:3, 2]
+            moves = [-axis * d + np.array([0.0, 0.0, -d / 2]) for d in
+                     self.settings.entry_lifts_m]
+        out = self._free_pose(arm, q, moves)
+        if out is not None:
+            self._straight(call, "contact", q, out, last, "clear", contacts, None)
+
+    def _lifts(self, sign: float) -> list[Array]:
+        return [np.array([0.0, 0.0, sign * d]) for d in self.settings.entry_lifts_m]
+
+    def _free_pose(self, arm: int, q: Array, moves: list[Array]) -> Array | None:
+        """The first configuration with the tool moved by one of ``moves`` (world metres,
+        orientation kept; inverse kinematics nearest ``q``) that keeps the margins."""
+        robot = self.cell.arms[arm]
+        tool = robot.fk_world(q)
+        for move in moves:
+            target = tool.copy()
+            target[:3, 3] += move
+            result = robot.ik_world(target[None], q[None], exhaustive=False)
+            if bool(result.reachable[0]) and self.world.valid(arm, result.q[0]):
+                solution: Array = result.q[0]
+                return solution
+        return None
 
     # -- waypoints and contacts ---------------------------------------------------------------
 

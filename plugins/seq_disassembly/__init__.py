@@ -11,7 +11,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.protocols import StabilityChecker
-from p2p_core.sequencing import SearchSettings, sequence_design
+from p2p_core.sequencing import SearchSettings, ToolSide, sequence_design
 
 
 class DisassemblyParams(BaseModel):
@@ -41,6 +41,14 @@ class DisassemblyParams(BaseModel):
     place_up_clearance_layers: int = Field(
         default=1, ge=1, le=64,
         description="free layers a place-up tool needs right under the brick")
+    tool_side_studs: int = Field(
+        default=3, ge=0, le=16,
+        description="how far a press tool from above reaches beside the brick, in studs "
+                    "(the GP4 cell's tool with its twist: 3; 0: no wider than the brick)")
+    tool_side_layers: int = Field(
+        default=2, ge=0, le=64,
+        description="bricks that far beside the pressed brick may stand this many layers "
+                    "above it (below, for place-up), not more")
     support_from_below_min_layer: int = Field(
         default=0, ge=0, le=64,
         description="lowest layer a support arm may push up under (0: any); the GP4 cell's "
@@ -64,6 +72,7 @@ class DisassemblySequencer:
             place_up_clearance_layers=p.place_up_clearance_layers,
             support_from_below_min_layer=p.support_from_below_min_layer,
             give_up_after=p.give_up_after, small_press=p.small_press,
+            tool_side=ToolSide(p.tool_side_studs, p.tool_side_layers),
         )
 
     def sequence(

@@ -77,11 +77,13 @@ def test_the_tool_length_is_one_number_per_arm(cell):
         tcp = np.linalg.inv(flange) @ arm.chain.fk(q)
         assert np.allclose(tcp[:3, :3], np.eye(3), atol=1e-12)
         assert np.allclose(tcp[:3, 3], [0.0, 0.0, length], atol=1e-12)
-        (box,) = arm.chain.shapes["tool"]
-        sensor = 0.0505
-        # the tool box still runs from the sensor's face to the tool centre point
-        assert box.size[2] == pytest.approx(length - sensor)
-        assert box.origin[2, 3] == pytest.approx((length - sensor) / 2)
+        column, tip = arm.chain.shapes["tool"]
+        sensor, tip_length = 0.0505, 0.04
+        # the column still runs from the sensor's face to the tip, the tip to the centre point
+        assert column.size[2] == pytest.approx(length - sensor - tip_length)
+        assert column.origin[2, 3] == pytest.approx((length - sensor - tip_length) / 2)
+        assert tip.size[2] == pytest.approx(tip_length)
+        assert tip.origin[2, 3] == pytest.approx(length - sensor - tip_length / 2)
     # the default cell's value is the URDF as written
     written = Workcell.load(default_cell_path()).arms[0].chain
     assert np.allclose(written.fk(q), cell.arms[0].chain.fk(q), atol=1e-12)

@@ -1,9 +1,8 @@
 """Acceptance: published designs, planned by the default stages, run in the twin.
 
 The faucet (on its pedestal) and the vessel are the issue's acceptance designs;
-nelegolizer_school (10 bricks, both arms) is a smaller one. A design the planning stages
-cannot plan yet is skipped with the planner's reason (that is the planners' to fix); the
-twin's checks are the assertions.
+nelegolizer_school (10 bricks, both arms) is a smaller one. Each must plan with the default
+stages (a failure names the stage and its reason); the twin's checks are the assertions.
 """
 
 from __future__ import annotations
@@ -21,8 +20,7 @@ DESIGNS = ["apexmr_faucet_pedestal", "apexmr_vessel", "nelegolizer_school"]
 
 def _plan(structure: str):  # type: ignore[no-untyped-def]
     design, motion, tpg, reason = full_plan(structure)
-    if reason:
-        pytest.skip(f"{structure} is not planned yet: {reason}")
+    assert not reason, f"{structure} did not plan: {reason}"
     return design, motion, tpg
 
 

@@ -19,8 +19,9 @@
   offset (the controller's joint reading). tests/robotics/test_robotics_urdf.py checks this
   file against the DH table.
 
-  Tool: sensor cylinder 50.5 mm long, radius 58 mm, on the flange; a tool box to the tool
-  centre point 0.183 m beyond the flange along the flange z axis (the tool axis).
+  Tool: sensor cylinder 50.5 mm long, radius 58 mm, on the flange; a tool of two boxes (a
+  30 mm column, then a 16 mm tip for the last 40 mm) to the tool centre point 0.183 m beyond
+  the flange along the flange z axis (the tool axis).
   Joint limits (deg): J1 +-170, J2 -110..130, J3 -65..200, J4 +-200, J5 +-120, J6 +-450.
   Masses are rough (about 25 kg in all) so that a physics engine can load the file.
 -->
@@ -143,8 +144,12 @@
   <link name="tool">
     <inertial><origin xyz="0 0 0.06625"/><mass value="0.2"/>
       <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.0003" iyz="0" izz="0.00003"/></inertial>
-    <collision><origin xyz="0 0 0.06625"/><geometry><box size="0.03 0.03 0.1325"/></geometry></collision>
-    <visual><origin xyz="0 0 0.06625"/><geometry><box size="0.03 0.03 0.1325"/></geometry></visual>
+    <!-- a 30 mm column from the sensor, then a 16 mm tip (two studs, reaching the press edge
+         one stud off the axis) for the last 40 mm, which goes down between the bricks -->
+    <collision><origin xyz="0 0 0.04625"/><geometry><box size="0.03 0.03 0.0925"/></geometry></collision>
+    <collision><origin xyz="0 0 0.1125"/><geometry><box size="0.016 0.016 0.04"/></geometry></collision>
+    <visual><origin xyz="0 0 0.04625"/><geometry><box size="0.03 0.03 0.0925"/></geometry></visual>
+    <visual><origin xyz="0 0 0.1125"/><geometry><box size="0.016 0.016 0.04"/></geometry></visual>
   </link>
 
   <!-- the tool centre point: 0.183 m beyond the flange -->

@@ -148,9 +148,12 @@ def _expected(plan: TaskPlan, design: BrickDesign, sequence: AssemblySequence, g
         return geometry.on_brick("pick", pose, Grasp.from_id(call.grasp or 0))
     if skill == "handover" and call.role == "relay_put" and relay is not None:
         return geometry.on_brick("place_down", relay, Grasp.from_id(call.grasp or 0))
+    if skill == "handover" and call.role == "give":
+        return geometry.handover(step.pick_arm, step.place_arm)[0]
     if skill == "handover":
-        give, receive = geometry.handover(step.pick_arm, step.place_arm)
-        return give if call.role == "give" else receive
+        pick_grasp = step.grasp if step.pick_grasp is None else step.pick_grasp
+        return geometry.handover_receive(step.pick_arm, step.place_arm, target.part,
+                                         pick_grasp, step.grasp)
     if skill in ("place_down", "place_up"):
         return geometry.on_brick(skill, target, Grasp.from_id(step.grasp))
     if skill in ("support_top", "support_bottom") and seq_step.support is not None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from p2p_core.artifacts.taskplan import SkillCall, SkillDependency, SkillName, TaskStep, Waypoint
 from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice
-from p2p_core.robotics.allocation.problem import Problem, StepSpec
+from p2p_core.robotics.allocation.problem import Geometry, Problem, StepSpec
 from p2p_core.robotics.allocation.tables import ChainResult
 from p2p_core.robotics.skills import skill_patterns
 from p2p_core.robotics.spatial import matrix_to_quaternion
@@ -55,6 +55,21 @@ class _Builder:
     def chain(self, arm: int, key: tuple[object, ...], pattern: str) -> tuple[Waypoint, ...]:
         names = skill_patterns(self.problem.cell.spec.skills)[pattern].names  # type: ignore[index]
         return waypoints_of(self.problem.table.get(arm, key), names)
+
+    def receiving(self, arm: int, giver: int, part: tuple[int, int], pick_grasp: int,
+                  grasp: int) -> tuple[Waypoint, ...]:
+        """The receiving chain that puts the brick in this tool as its place grasp expects
+        (:meth:`Geometry.handover_receive`); the nominal one where the arm cannot reach it."""
+        table = self.problem.table
+        key = ("receive", giver, part, pick_grasp, grasp)
+        if not table.has(arm, key):
+            chain = Geometry(self.problem.cell).handover_receive(giver, arm, part, pick_grasp,
+                                                                grasp)
+            table.request(arm, key, chain)
+            table.solve()
+        if table.cost(arm, key) < float("inf"):
+            return self.chain(arm, key, "handover_receive")
+        return self.chain(arm, ("receive", giver), "handover_receive")
 
     def home(self, arm: int, step: int) -> int:
         robot = self.problem.cell.arms[arm]
@@ -121,7 +136,7 @@ def _step_skills(b: _Builder, spec: StepSpec, c: PlaceChoice, hold: SupportChoic
         b.add(placer, "detect_pick", j, brick=spec.brick)
     elif c.transfer == "handover":
         receive = b.add(placer, "handover", j, brick=spec.brick, role="receive",
-                        waypoints=b.chain(placer, ("receive", picker), "handover_receive"))
+                        waypoints=b.receiving(placer, picker, part, c.pick_grasp, c.grasp))
         give = b.add(picker, "handover", j, brick=spec.brick, grasp=c.pick_grasp, role="give",
                      waypoints=b.chain(picker, ("give", placer), "handover_give"))
         b.depend(receive, give, "the receiving tool is in place")

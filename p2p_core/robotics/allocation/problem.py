@@ -33,11 +33,13 @@ from p2p_core.robotics.placement import (
     grasp_frame,
     grasp_frames,
     grasp_point_part,
+    part_contact,
     part_grasps,
     tool_frame,
 )
 from p2p_core.robotics.skills import skill_patterns, waypoint_chains, waypoint_poses
-from p2p_core.robotics.spatial import Array
+from p2p_core.robotics.spatial import Array, rot_z
+from p2p_core.robotics.spatial import pose as make_pose
 from p2p_core.robotics.supply import SupplyFull, layout_stations, layout_supply
 from p2p_core.robotics.waypoints import OK
 
@@ -175,14 +177,34 @@ class Geometry:
         return self.chain(skill, cell_frame(self.plate, *cell_xyz, side, hold))
 
     def handover(self, giver: int, receiver: int) -> tuple[Array, Array]:
+        give, receive = self._handover_contacts(giver, receiver)
+        return self.chain("handover_give", give), self.chain("handover_receive", receive)
+
+    def _handover_contacts(self, giver: int, receiver: int) -> tuple[Array, Array]:
         spec = self.cell.spec.handover
         assert spec is not None
         point = np.asarray(spec.point_m, dtype=float)
         direction = (self.cell.arms[receiver].base[:2, 3] - self.cell.arms[giver].base[:2, 3])
         height = self.cell.spec.plate.brick_height_m
         give = tool_frame(point + np.array([0.0, 0.0, height]), direction, "top")
-        receive = tool_frame(point, -direction, "bottom")
-        return self.chain("handover_give", give), self.chain("handover_receive", receive)
+        return give, tool_frame(point, -direction, "bottom")
+
+    def handover_receive(self, giver: int, receiver: int, part: Part, pick_grasp: int,
+                         place_grasp: int) -> Array:
+        """The receiving chain for one brick: where the receiving tool must hold it so that
+        the brick, as the giver's pick grasp carries it, sits in that tool as the place grasp
+        expects. Each grasp presses the stud row next to its side, so for a brick two studs
+        wide the giver's and the receiver's rows differ and the tools are not coaxial. Of
+        the brick's two symmetric orientations, the one nearest the nominal pose."""
+        give, nominal = self._handover_contacts(giver, receiver)
+        plate = self.cell.spec.plate
+        in_hand = part_contact(part, Grasp.from_id(pick_grasp), "top", plate)
+        on_tool = part_contact(part, Grasp.from_id(place_grasp), "bottom", plate)
+        brick = give @ np.linalg.inv(in_hand)
+        options = [brick @ turn @ on_tool for turn in (np.eye(4), make_pose(rot_z(np.pi)))]
+        best = min(options, key=lambda f: float(np.linalg.norm(f[:3, 3] - nominal[:3, 3])
+                                                 + np.linalg.norm(f[:3, 2] - nominal[:3, 2])))
+        return self.chain("handover_receive", best)
 
     def relay_pose(self, part: Part) -> BrickPose | None:
         relay = self.cell.spec.relay

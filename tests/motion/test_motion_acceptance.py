@@ -1,0 +1,35 @@
+"""Acceptance: published designs through the default planning stages, as `p2p plan` runs them,
+and the independent sweep of the scheduled execution at 10 ms in a zero-margin world."""
+
+from __future__ import annotations
+
+import pytest
+from motion_cases import strict_backend
+
+from p2p_core.config import P2PConfig
+from p2p_core.formats import load_design
+from p2p_core.tpg.verify import verify_execution
+from p2p_flows.cli.commands.plan import planning_config
+from p2p_flows.stages import Stages
+
+from p2p_test_support import structure_path
+
+pytestmark = pytest.mark.slow  # a full plan of a design: a few seconds each
+
+
+@pytest.mark.parametrize("structure", ["apexmr_faucet_pedestal", "apexmr_vessel"])
+def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) -> None:
+    design = load_design(structure_path(structure)).design
+    stages = Stages(planning_config(P2PConfig(), None))
+    sequence = stages.sequence(design)
+    assert sequence.found, sequence.reason
+    plan = stages.allocate(design, sequence)
+    assert plan.feasible, plan.reason
+    motion = stages.plan_motion(design, plan)
+    assert motion.found, motion.failure
+    tpg = stages.schedule(plan, motion)
+    assert tpg.found, tpg.reason
+    world = strict_backend().world(design)
+    report = verify_execution(plan, motion, tpg, world, dt_s=0.01)
+    assert report.ok, report.summary()
+    assert tpg.makespan_tpg_s < motion.sequential_makespan_s
