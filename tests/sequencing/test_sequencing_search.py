@@ -160,3 +160,26 @@ def test_other_seeds_find_other_valid_plans(seed: int) -> None:
     sequence = sequence_design(wide, FakeLeverStability(), seed=seed)
     assert sequence.found
     assert replay_sequence(wide, sequence, FakeLeverStability()).ok
+
+
+# A 2x2 on the plate two studs beside a tower four bricks tall (listed last).
+BESIDE_A_TOWER = design((2, 2, 0, 0, 0), (2, 2, 0, 0, 1), (2, 2, 0, 0, 2), (2, 2, 0, 0, 3),
+                        (2, 2, 0, 4, 0))
+
+
+def test_a_brick_goes_in_before_its_neighbours_grow_taller_than_the_tool_reaches() -> None:
+    from p2p_core.sequencing import ToolSide
+
+    wide = SearchSettings(tool_side=ToolSide(studs=3, layers=2))
+    sequence = sequence_design(BESIDE_A_TOWER, FakeLeverStability(), seed=0, settings=wide)
+    assert sequence.found
+    order = list(sequence.order)
+    assert order.index(4) < order.index(3)  # before the tower's 4th brick, 3 layers above it
+    assert replay_sequence(BESIDE_A_TOWER, sequence, FakeLeverStability(),
+                           tool_side_studs=3).ok
+    steps = {s.brick: s for s in sequence.steps}  # as listed: the neighbour after the tower
+    file_order = sequence.model_copy(update={
+        "order": (0, 1, 2, 3, 4), "steps": tuple(steps[b] for b in (0, 1, 2, 3, 4))})
+    problems = replay_sequence(BESIDE_A_TOWER, file_order, None, tool_side_studs=3).problems
+    assert [(p.brick, p.check) for p in problems] == [(4, "tool room")]
+    assert replay_sequence(BESIDE_A_TOWER, file_order, None).ok  # a brick-wide tool: fine
