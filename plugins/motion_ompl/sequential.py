@@ -271,7 +271,7 @@ class SequentialPlanner:
         if self.world.valid(call.arm, qs[0]):
             return qs, names
         if call.skill in FROM_ABOVE:
-            q = self._free_pose(call.arm, qs[0], self._lifts(+1.0))
+            q = self._free_pose(call.arm, qs[0], self._lifts())
             return ([q, *qs], ["clear", *names]) if q is not None else (qs, names)
         robot = self.cell.arms[call.arm]
         toward = robot.fk_world(qs[1])[:3, 3] - robot.fk_world(qs[0])[:3, 3]
@@ -290,7 +290,7 @@ class SequentialPlanner:
         if self.world.valid(arm, q):
             return
         if call.skill in FROM_ABOVE:
-            moves = self._lifts(+1.0)
+            moves = self._lifts()
         else:
             axis = self.cell.arms[arm].fk_world(q)[:3, 2]
             moves = [-axis * d + np.array([0.0, 0.0, -d / 2]) for d in
@@ -299,22 +299,29 @@ class SequentialPlanner:
         if out is not None:
             self._straight(call, "contact", q, out, last, "clear", contacts, None)
 
-    def _lifts(self, sign: float) -> list[Array]:
-        return [np.array([0.0, 0.0, sign * d]) for d in self.settings.entry_lifts_m]
+    def _lifts(self) -> list[Array]:
+        return [np.array([0.0, 0.0, d]) for d in self.settings.entry_lifts_m]
 
     def _free_pose(self, arm: int, q: Array, moves: list[Array]) -> Array | None:
         """The first configuration with the tool moved by one of ``moves`` (world metres,
         orientation kept; inverse kinematics nearest ``q``) that keeps the margins."""
-        robot = self.cell.arms[arm]
-        tool = robot.fk_world(q)
         for move in moves:
-            target = tool.copy()
-            target[:3, 3] += move
-            result = robot.ik_world(target[None], q[None], exhaustive=False)
-            if bool(result.reachable[0]) and self.world.valid(arm, result.q[0]):
-                solution: Array = result.q[0]
-                return solution
+            moved = self._moved(arm, q, move)
+            if moved is not None and self.world.valid(arm, moved):
+                return moved
         return None
+
+    def _moved(self, arm: int, q: Array, move: Array) -> Array | None:
+        """The configuration with the tool moved by ``move`` (world metres, orientation kept;
+        inverse kinematics nearest ``q``), or None where there is none."""
+        robot = self.cell.arms[arm]
+        target = robot.fk_world(q)
+        target[:3, 3] += move
+        result = robot.ik_world(target[None], q[None], exhaustive=False)
+        if not bool(result.reachable[0]):
+            return None
+        solution: Array = result.q[0]
+        return solution
 
     # -- waypoints and contacts ---------------------------------------------------------------
 
@@ -538,15 +545,8 @@ class SequentialPlanner:
     def _backed_off(self, arm: int, q: Array) -> Array | None:
         """The configuration with the tool moved back along its axis by ``back_off_m``
         (inverse kinematics nearest ``q``), or None where there is none."""
-        robot = self.cell.arms[arm]
-        tool = robot.fk_world(q)
-        target = tool.copy()
-        target[:3, 3] -= tool[:3, 2] * self.settings.back_off_m
-        result = robot.ik_world(target[None], q[None], exhaustive=False)
-        if not bool(result.reachable[0]):
-            return None
-        solution: Array = result.q[0]
-        return solution
+        axis = self.cell.arms[arm].fk_world(q)[:3, 2]
+        return self._moved(arm, q, -axis * self.settings.back_off_m)
 
     def _straight(self, call: SkillCall, kind: SegmentKind, start: Array, goal: Array,
                   start_name: str, goal_name: str, contacts: _Contacts,
