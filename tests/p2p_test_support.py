@@ -25,7 +25,9 @@ GOLDEN = Path(__file__).parent / "golden"
 def structure_path(name: str) -> Path:
     path = STRUCTURES / f"{name}.json"
     if not path.exists():
-        pytest.skip(f"shared structure {name} not found at {STRUCTURES}")
+        # also called while a module is collected; set P2P_STRUCTURES to run these tests
+        pytest.skip(f"shared structure {name} not found at {STRUCTURES} (set P2P_STRUCTURES)",
+                    allow_module_level=True)
     return path
 
 

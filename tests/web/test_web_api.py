@@ -118,10 +118,11 @@ def response_id(client: TestClient) -> str:
 
 def test_a_full_server_answers_busy_and_writes_nothing(tmp_path: Path) -> None:
     hold = threading.Event()
-    app = create_app(WebSettings(runs_dir=tmp_path / "runs", max_active_runs=1),
-                     FakePipelines([tiny_design()], hold=hold))
+    pipelines = FakePipelines([tiny_design()], hold=hold)
+    app = create_app(WebSettings(runs_dir=tmp_path / "runs", max_active_runs=1), pipelines)
     with TestClient(app, base_url="http://127.0.0.1") as client:
         assert client.post("/api/runs", json={"prompt": "a bed"}).status_code == 202
+        assert pipelines.started.wait(30)
         before = tree(tmp_path)
         response = client.post("/api/runs", json={"prompt": "a mug"})
         assert response.status_code == 429 and response.headers["Retry-After"]
@@ -240,10 +241,11 @@ def test_stopping_the_server_marks_its_unfinished_runs_interrupted(tmp_path: Pat
     from p2p_flows.web.records import load_record
 
     hold = threading.Event()
-    app = create_app(WebSettings(runs_dir=tmp_path / "runs"),
-                     FakePipelines([tiny_design()], hold=hold))
+    pipelines = FakePipelines([tiny_design()], hold=hold)
+    app = create_app(WebSettings(runs_dir=tmp_path / "runs"), pipelines)
     with TestClient(app, base_url="http://127.0.0.1") as client:
         run_id = client.post("/api/runs", json={"prompt": "a bed"}).json()["run_id"]
+        assert pipelines.started.wait(30)
     record = load_record(tmp_path / "runs" / run_id)  # the lifespan ended with the client
     assert record is not None and record.state == "failed" and "interrupted" in str(record.error)
     hold.set()

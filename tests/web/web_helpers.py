@@ -25,15 +25,19 @@ def tree(root: Path) -> dict[str, int]:
 class FakePipelines:
     """Writes a run folder as the flows do (candidates, best design, summary), no Prefect.
 
-    ``hold`` (an Event) keeps every run going until it is set, to fill the run slots.
+    ``hold`` (an Event) keeps every run going until it is set, to fill the run slots;
+    ``started`` is set once a held run is inside its pipeline, after the server's last write
+    before it, so a test may snapshot the run folders without racing that write.
     """
 
     def __init__(self, designs: Sequence[BrickDesign], hold: threading.Event | None = None):
         self.designs = list(designs)
         self.hold = hold
         self.calls: list[tuple[str, str]] = []
+        self.started = threading.Event()
 
     def _wait(self) -> None:
+        self.started.set()
         if self.hold is not None:
             assert self.hold.wait(30), "the test never released the run"
 
