@@ -1,6 +1,7 @@
 """Benchmark of `p2p plan`: sequence -> allocation -> motions -> TPG, against the targets.
 
     .venv/bin/python benchmarks/bench_plan.py [--repeats N] [--designs a,b] [--verify]
+                                              [--set KEY=VALUE ...]
 
 Per design, the whole plan runs in this process (the CLI's stages and default plugins), and
 every stage is timed in wall-clock and CPU seconds (the machine is shared: CPU time is what
@@ -46,19 +47,20 @@ class Run:
     waiting: tuple[float, ...] = ()
     busy: tuple[float, ...] = ()
     verified: str = ""
+    reallocations: int = 0
 
 
 def _timed(run: Run, key: str, call: Any) -> Any:
     wall, cpu = time.perf_counter(), time.process_time()
     result = call()
-    run.wall[key] = time.perf_counter() - wall
-    run.cpu[key] = time.process_time() - cpu
+    run.wall[key] = run.wall.get(key, 0.0) + time.perf_counter() - wall
+    run.cpu[key] = run.cpu.get(key, 0.0) + time.process_time() - cpu
     return result
 
 
-def plan_once(name: str, verify: bool) -> Run:
+def plan_once(name: str, verify: bool, overrides: tuple[str, ...] = ()) -> Run:
     design = load_design(STRUCTURES / f"{name}.json").design
-    stages = Stages(planning_config(load_config(None), 0))
+    stages = Stages(planning_config(load_config(None, overrides=list(overrides)), 0))
     stages.plugin("robot").world(design)  # build the world before timing (pybullet start-up)
     run = Run()
     sequence = _timed(run, "sequence", lambda: stages.sequence(design))
@@ -69,7 +71,13 @@ def plan_once(name: str, verify: bool) -> Run:
     if not plan.feasible:
         run.failed = f"allocation: {plan.reason}"
         return _total(run)
-    motion = _timed(run, "motion", lambda: stages.plan_motion(design, plan))
+    moved = stages.move(
+        design, sequence, plan,
+        allocate=lambda avoid: _timed(run, "allocation",
+                                      lambda: stages.allocate(design, sequence, avoid)),
+        plan_motion=lambda p: _timed(run, "motion", lambda: stages.plan_motion(design, p)))
+    plan, motion = moved.plan, moved.motion
+    run.reallocations = moved.reallocations
     if not motion.found:
         run.failed = f"motion: {motion.failure}"
         return _total(run)
@@ -123,17 +131,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--designs", default=",".join(DESIGNS))
     parser.add_argument("--verify", action="store_true",
                         help="also run the independent execution check on each plan")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="config override, as for p2p (e.g. allocator.params.x=1)")
     args = parser.parse_args(argv)
     names = [n for n in args.designs.split(",") if n]
     print(f"p2p plan benchmark: {args.repeats} run(s) per design, medians; "
           "times wall (CPU) in s", flush=True)
     header = (f"{'design':<28}{'found':<7}" + "".join(f"{k:>14}" for k in (*STAGES, "total"))
               + f"{'published':>10}{'seq mk':>9}{'tpg mk':>9}{'no-sc mk':>9}{'cut':>7}"
-              f"{'wait r1/r2':>14}  targets")
+              f"{'wait r1/r2':>14}{'realloc':>8}  targets")
     print(header)
     failures = []
     for name in names:
-        runs = [plan_once(name, args.verify) for _ in range(args.repeats)]
+        runs = [plan_once(name, args.verify, tuple(args.set)) for _ in range(args.repeats)]
         found = all(r.found for r in runs)
         cells = []
         for key in (*STAGES, "total"):
@@ -154,7 +164,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:<28}{'yes' if found else 'no':<7}" + "".join(f"{c:>14}" for c in cells)
               + f"{DESIGNS.get(name, float('nan')):>10.1f}{_fmt(sequential):>9}"
               f"{_fmt(scheduled):>9}{_fmt(plain):>9}"
-              f"{'-' if cut is None else f'{cut:.0%}':>7}{waits:>14}  {targets}", flush=True)
+              f"{'-' if cut is None else f'{cut:.0%}':>7}{waits:>14}"
+              f"{runs[0].reallocations:>8}  {targets}", flush=True)
         if not found:
             failures.append(f"{name}: {runs[0].failed}")
     for line in failures:

@@ -12,6 +12,7 @@ run:
   max_prompt_chars: 2000
   task_runner: {kind: threads, max_workers: 4, dask_address: null}  # or processes, dask
   max_candidates_tried: 3   # best-ranked candidates taken through the robot chain
+  reallocations: 4          # re-allocations without a choice motion planning failed on
 
 plugins:
   allow: null      # null: every installed plugin may load

@@ -55,6 +55,21 @@ def _verdict(stage: str, artifact: Any) -> str | None:
     return None
 
 
+def _move(stages: Stages, design: BrickDesign, result: ChainResult, folder: RunFolder,
+          prefix: str) -> Any:
+    """The motion plan, re-allocating without each choice it fails on; the task plan kept
+    (and its file) is the one the motions were planned for."""
+    sequence = result.artifacts["sequence"]
+    moved = stages.move(
+        design, sequence, result.artifacts["allocation"],
+        allocate=lambda avoid: tasks.allocate(stages, design, sequence, avoid),
+        plan_motion=lambda plan: tasks.plan_motion(stages, design, plan))
+    if moved.plan is not result.artifacts["allocation"]:
+        result.artifacts["allocation"] = moved.plan
+        folder.artifact(f"{prefix}allocation", moved.plan, f"{prefix}allocation.json")
+    return moved.motion
+
+
 def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: str) -> ChainResult:
     result = ChainResult()
     steps = (
@@ -62,8 +77,7 @@ def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: st
         ("sequence", "sequencer", lambda: tasks.sequence(stages, design)),
         ("allocation", "allocator",
          lambda: tasks.allocate(stages, design, result.artifacts["sequence"])),
-        ("motion", "motion_planner",
-         lambda: tasks.plan_motion(stages, design, result.artifacts["allocation"])),
+        ("motion", "motion_planner", lambda: _move(stages, design, result, folder, prefix)),
         ("tpg", "scheduler",
          lambda: tasks.schedule(stages, result.artifacts["allocation"],
                                 result.artifacts["motion"])),

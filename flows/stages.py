@@ -7,6 +7,7 @@ the same with and without Prefect. No algorithm lives here.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from typing import Any
 
 from p2p_core import registry
@@ -20,10 +21,12 @@ from p2p_core.artifacts import (
     TaskPlan,
     TemporalPlanGraph,
 )
+from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.errors import ConfigError
 from p2p_core.generation.constraints import Constraints
+from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
 
 STAGE_ORDER = (
     "generator", "ranker", "stability", "sequencer", "allocator", "motion_planner",
@@ -91,9 +94,26 @@ class Stages:
         )
         return sequence
 
-    def allocate(self, design: BrickDesign, sequence: AssemblySequence) -> TaskPlan:
-        plan: TaskPlan = self.plugin("allocator").allocate(design, sequence)
+    def allocate(self, design: BrickDesign, sequence: AssemblySequence,
+                 avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:
+        allocator = self.plugin("allocator")
+        # an allocator written before ``avoid`` existed still serves a first allocation
+        plan: TaskPlan = (allocator.allocate(design, sequence, avoid) if avoid
+                          else allocator.allocate(design, sequence))
         return plan
+
+    def move(self, design: BrickDesign, sequence: AssemblySequence, plan: TaskPlan,
+             allocate: Callable[[tuple[AvoidedChoice, ...]], TaskPlan] | None = None,
+             plan_motion: Callable[[TaskPlan], MotionPlan] | None = None) -> Replanned:
+        """Motions for ``plan``, re-allocated (``run.reallocations`` times at most) without
+        each choice motion planning fails on. ``allocate``/``plan_motion`` replace the
+        direct calls (the flows pass their Prefect tasks, the CLI its timers)."""
+        return move_or_reallocate(
+            plan,
+            plan_motion or (lambda p: self.plan_motion(design, p)),
+            allocate or (lambda avoid: self.allocate(design, sequence, avoid)),
+            self.config.run.reallocations,
+        )
 
     def plan_motion(self, design: BrickDesign, task_plan: TaskPlan) -> MotionPlan:
         motion: MotionPlan = self.plugin("motion_planner").plan(

@@ -25,6 +25,7 @@ from p2p_core.artifacts import (
     TaskPlan,
     TemporalPlanGraph,
 )
+from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
 from p2p_flows.stages import Stages
 from p2p_flows.versioning import code_version
@@ -98,8 +99,9 @@ def sequence(stages: Stages, design: BrickDesign) -> AssemblySequence:
 
 
 @_stage_task("allocate")
-def allocate(stages: Stages, design: BrickDesign, seq: AssemblySequence) -> TaskPlan:
-    return stages.allocate(design, seq)
+def allocate(stages: Stages, design: BrickDesign, seq: AssemblySequence,
+             avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:
+    return stages.allocate(design, seq, avoid)
 
 
 @_stage_task("plan-motion")

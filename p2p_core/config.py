@@ -66,6 +66,11 @@ class RunSettings(_Strict):
         default=3, ge=1, le=64,
         description="best-ranked candidates taken through the robot chain before giving up",
     )
+    reallocations: int = Field(
+        default=4, ge=0, le=50,
+        description="times the task plan is re-allocated without the choice (arm, grasp, "
+        "supply, transfer) motion planning failed on, before the failure stands",
+    )
 
 
 def _default(name: str) -> Any:

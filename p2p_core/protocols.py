@@ -22,6 +22,7 @@ from p2p_core.artifacts import (
 )
 from p2p_core.artifacts.execution import Detection, RecoveryAction
 from p2p_core.artifacts.stability import StabilityRequest, StabilityVariant
+from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign, Inventory, WorldSize
 from p2p_core.motion.scene import Scene
 from p2p_core.robotics.spatial import Array
@@ -151,11 +152,19 @@ class Sequencer(Protocol):
 
 @runtime_checkable
 class Allocator(Protocol):
-    """``p2p.allocators``: assign arms, grasps and supply bricks to each assembly step."""
+    """``p2p.allocators``: assign arms, grasps and supply bricks to each assembly step.
+
+    ``avoid``: choices motion planning failed on in an earlier allocation of the same
+    sequence (each with the failure); the plan must not make them again and should record
+    them in ``TaskPlan.avoided``. An allocator that cannot honour one returns the same
+    choice, and the re-allocation loop stops there
+    (:func:`p2p_core.robotics.allocation.avoid.move_or_reallocate`).
+    """
 
     name: str
 
-    def allocate(self, design: BrickDesign, sequence: AssemblySequence) -> TaskPlan: ...
+    def allocate(self, design: BrickDesign, sequence: AssemblySequence,
+                 avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan: ...
 
 
 @runtime_checkable

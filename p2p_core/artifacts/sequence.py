@@ -31,6 +31,15 @@ class Support(_Part):
     brick: int | None = Field(default=None, description="index of the brick the arm touches")
 
 
+class PressFootprint(_Part):
+    """A press footprint on the pressed face: ``h`` x ``w`` studs from cell ``(x, y)``."""
+
+    x: int
+    y: int
+    h: int = Field(ge=1)
+    w: int = Field(ge=1)
+
+
 class AssemblyStep(_Part):
     brick: int = Field(description="index into the design's bricks")
     skill: Skill
@@ -45,6 +54,11 @@ class AssemblyStep(_Part):
         default="lp",
         description="'lp': the force model was solved for this press; 'columns': the press "
         "goes straight down (or up) solid columns, so the step stands iff the structure does",
+    )
+    press_options: tuple[PressFootprint, ...] = Field(
+        default=(),
+        description="other footprints on the same face that the same proof covers (each over "
+        "solid columns, no support): the arm may press at any of them instead",
     )
 
 
@@ -64,6 +78,10 @@ class AssemblySequence(Artifact):
     seed: int = 0
     stability_evaluations: int = 0
     time_s: float = Field(default=0.0, ge=0)
+    press_options_time_s: float = Field(default=0.0, ge=0, description="of time_s, spent "
+                                        "checking press options after the order was found")
+    press_options_evaluations: int = Field(default=0, ge=0, description="of "
+                                           "stability_evaluations, those of the press options")
     stability_solver: str = ""
     stability_batches: int = Field(default=0, description="calls to the stability plugin")
     states_expanded: int = Field(default=0, description="sub-structures the search expanded")

@@ -96,6 +96,26 @@ class StepIssue(_Part):
     reason: str
 
 
+AvoidKind = Literal["place", "support", "pick", "handover", "relay"]
+
+
+class AvoidedChoice(_Part):
+    """A choice the allocation must not make again: motion planning failed on it.
+
+    ``place``: ``arm`` placing ``step`` with ``grasp``; ``support``: ``arm`` holding ``step``
+    with ``grasp`` (side * 7); ``pick``: ``arm`` picking ``step``'s brick from ``supply``
+    with ``grasp``; ``handover`` / ``relay``: ``arm`` giving or receiving ``step``'s brick
+    that way.
+    """
+
+    step: int
+    arm: int
+    kind: AvoidKind
+    grasp: int | None = None
+    supply: int | None = None
+    reason: str = Field(default="", description="the motion failure that excluded it")
+
+
 class TaskPlan(Artifact):
     kind: Literal["TaskPlan"] = "TaskPlan"
     feasible: bool
@@ -124,3 +144,6 @@ class TaskPlan(Artifact):
     ik_time_s: float = Field(default=0.0, ge=0, description="cost tables (IK) time")
     solve_time_s: float = Field(default=0.0, ge=0, description="MILP build and solve time")
     checked: bool = Field(default=False, description="passed the independent checker")
+    avoided: tuple[AvoidedChoice, ...] = Field(
+        default=(), description="choices left out because motion planning failed on them in "
+        "an earlier allocation of the same sequence")

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep, Support, UnplaceableBrick
+from p2p_core.artifacts.sequence import (
+    AssemblySequence,
+    AssemblyStep,
+    PressFootprint,
+    Support,
+    UnplaceableBrick,
+)
 from p2p_core.artifacts.stability import SupportPillar
 from p2p_core.bricks import BrickDesign
 from p2p_core.protocols import StabilityChecker
@@ -34,6 +40,8 @@ def sequence_design(
         backtracks=result.backtracks,
         timed_out=result.timed_out,
         time_s=result.time_s,
+        press_options_time_s=result.options_time_s,
+        press_options_evaluations=result.options_evaluations,
     )
 
 
@@ -49,6 +57,7 @@ def step_of(move: Move, design: BrickDesign) -> AssemblyStep:
         support=support_of(move.support, design) if move.support is not None else None,
         margin=move.margin,
         proof="columns" if move.proof == "columns" else "lp",
+        press_options=tuple(PressFootprint(x=p.x, y=p.y, h=p.h, w=p.w) for p in move.options),
     )
 
 

@@ -14,7 +14,8 @@ search's shortcuts shows up here. For every step it checks:
 - place-up has a support from the top over an unbroken stack above the press cell;
 - the structure after the step stands on its own;
 - the structure under the press stands: place-down with the 2.2 kg virtual press brick on
-  the press footprint and the stated support; place-up with the stated support from the top
+  the press footprint and the stated support (and on each press option, which only an
+  unsupported place-down may have); place-up with the stated support from the top
   (the upward push runs up the stack into it in compression).
 """
 
@@ -129,22 +130,28 @@ class _Replay:
             return
         self._stands(number, step.brick, placed, StabilityRequest(), "the structure stands")
         supports = (_pillar(step.support),) if step.support is not None else ()
-        if step.skill == "place_down":
-            load = VirtualLoad(x=step.press_x, y=step.press_y, z=brick.z + 1,
-                               mass_kg=self.mass, h=step.press_h, w=step.press_w)
-            request = StabilityRequest(loads=(load,), supports=supports)
-        else:
-            request = StabilityRequest(supports=supports)
-        self._stands(number, step.brick, placed, request, "the press is survived")
+        if step.skill != "place_down":
+            self._stands(number, step.brick, placed, StabilityRequest(supports=supports),
+                         "the press is survived")
+            return
+        for x, y, h, w in _press_footprints(step):
+            load = VirtualLoad(x=x, y=y, z=brick.z + 1, mass_kg=self.mass, h=h, w=w)
+            check = ("the press is survived" if (x, y, h, w) == _press_footprints(step)[0]
+                     else f"the press option at ({x},{y}) {h}x{w} is survived")
+            self._stands(number, step.brick, placed,
+                         StabilityRequest(loads=(load,), supports=supports), check)
 
     def _tool_room(self, number: int, step: AssemblyStep, brick: Brick,
                    cells: dict[Cell, int]) -> None:
         me = step.brick
         footprint = set(_footprint(brick))
-        press = [(i, j) for i in range(step.press_x, step.press_x + step.press_h)
-                 for j in range(step.press_y, step.press_y + step.press_w)]
-        if not set(press) <= footprint:
-            self.fail(number, me, "press", f"press footprint {press} is not on the brick")
+        for x, y, h, w in _press_footprints(step):
+            press = [(i, j) for i in range(x, x + h) for j in range(y, y + w)]
+            if not set(press) <= footprint:
+                self.fail(number, me, "press", f"press footprint {press} is not on the brick")
+        if step.press_options and (step.skill != "place_down" or step.support is not None):
+            self.fail(number, me, "press", "press options are only for place-down with no "
+                      "support")
         self._tool_side(number, step, brick, cells)
         if step.skill == "place_down":
             if step.press_side != "top":
@@ -226,6 +233,12 @@ class _Replay:
             failing = [indices[k] for k in report.failing if 0 <= k < len(indices)]
             self.fail(number, me, check,
                       f"fails ({report.status}; failing bricks {failing}) {report.message}")
+
+
+def _press_footprints(step: AssemblyStep) -> list[tuple[int, int, int, int]]:
+    """(x, y, h, w) of the step's press, then of each of its options."""
+    return [(step.press_x, step.press_y, step.press_h, step.press_w),
+            *((o.x, o.y, o.h, o.w) for o in step.press_options)]
 
 
 def _footprint(brick: Brick) -> list[tuple[int, int]]:

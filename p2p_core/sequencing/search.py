@@ -24,7 +24,8 @@ from __future__ import annotations
 import random
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Literal
 
 from p2p_core.artifacts.sequence import Skill
 from p2p_core.artifacts.stability import StabilityRequest, SupportPillar
@@ -67,6 +68,11 @@ class SearchSettings:
     small_press: bool = False
     # The press tool's reach beside the brick (0 studs: no wider than the brick).
     tool_side: ToolSide = field(default_factory=ToolSide)
+    # Press options of unsupported place-down steps (footprints the allocation may press at
+    # instead, to grasp the brick from another side): "solid", those over solid columns
+    # (free, found with the column proof); "checked", also, once an order is found, one
+    # footprint per side of the brick not yet served, checked in the force model (one batch).
+    press_options: Literal["solid", "checked"] = "checked"
 
 
 @dataclass(frozen=True)
@@ -79,6 +85,8 @@ class Move:
     support: SupportPillar | None
     margin: float
     proof: str
+    # other footprints the same proof covers (the allocation may press at any of them)
+    options: tuple[Press, ...] = ()
 
 
 @dataclass
@@ -93,6 +101,8 @@ class SearchResult:
     backtracks: int
     timed_out: bool
     time_s: float
+    options_time_s: float = 0.0
+    options_evaluations: int = 0
 
 
 @dataclass
@@ -131,6 +141,8 @@ class _Stats:
     # brick -> (sub-structures where its press failed even with supports, the last one)
     press_failures: dict[int, tuple[int, int]] = field(default_factory=dict)
     placed: int = 0
+    options_time_s: float = 0.0
+    options_evaluations: int = 0
 
     def reject(self, brick: int, state: int, reason: Reason, reasons: dict[int, Reason]) -> None:
         reasons[brick] = reason
@@ -178,6 +190,8 @@ class DisassemblySearch:
             evaluations=self.evaluator.evaluations, batches=self.evaluator.batches,
             states_expanded=self.stats.expanded, backtracks=self.stats.backtracks,
             timed_out=timed_out, time_s=time.perf_counter() - start,
+            options_time_s=self.stats.options_time_s,
+            options_evaluations=self.stats.options_evaluations,
         )
 
     def _search(self) -> tuple[bool, list[Move], list[tuple[int, str]], str, bool]:
@@ -216,7 +230,7 @@ class DisassemblySearch:
                     continue
                 path.append(move)
                 if not child & rel.movable:
-                    return True, path[::-1], [], "", False
+                    return True, self._with_press_options(path[::-1]), [], "", False
                 if child.bit_count() < deepest.bit_count():
                     deepest = child
                 stack.append((child, self._expand(child)))
@@ -230,6 +244,50 @@ class DisassemblySearch:
                     "sub-structures", False)
         return (False, [], self._stuck(deepest, timed_out=False),
                 "no executable order exists under this model", False)
+
+    def _with_press_options(self, moves: list[Move]) -> list[Move]:
+        """``moves`` (assembly order) with every press footprint the force model passes
+        added to the options of each unsupported place-down (see ``press_options``)."""
+        if self.settings.press_options != "checked":
+            return moves
+        began = time.perf_counter()
+        state = self.rel.fixed
+        asked: list[list[tuple[Press, VariantKey]]] = []
+        for move in moves:
+            state |= 1 << move.brick
+            asked.append([])
+            if move.skill != "place_down" or move.support is not None:
+                continue
+            cand = _Candidate(move.brick, 0, Skills(down=True, up=False),
+                              state & ~(1 << move.brick), self._geometry_of(move.brick))
+            served = {side for p in (move.press, *move.options) for side in self._sides(p, cand)}
+            first: dict[str, Press] = {}
+            for press, _ in self._windows(cand, state):  # nearest the middle first
+                for side in self._sides(press, cand):
+                    if side not in served:
+                        first.setdefault(side, press)
+            asked[-1] = [(press, self._press_key(cand, state, press, None))
+                         for press in dict.fromkeys(first.values())]
+        before = self.evaluator.evaluations
+        self.evaluator.evaluate(key for row in asked for _, key in row)
+        self.stats.options_time_s = time.perf_counter() - began
+        self.stats.options_evaluations = self.evaluator.evaluations - before
+        return [replace(move, options=(*move.options, *(
+            press for press, key in row if (o := self.evaluator.known(key)) and o.stable)))
+            for move, row in zip(moves, asked, strict=True)]
+
+    @staticmethod
+    def _sides(press: Press, cand: _Candidate) -> list[str]:
+        """The brick's sides a press footprint runs along (a tool grasping that side presses
+        there): a 1-wide row along x or y on the brick's edge."""
+        xs = [i for i, _ in cand.geometry.cells]
+        ys = [j for _, j in cand.geometry.cells]
+        sides = []
+        if press.h == 1:
+            sides += [s for s, edge in (("-x", min(xs)), ("+x", max(xs))) if press.x == edge]
+        if press.w == 1:
+            sides += [s for s, edge in (("-y", min(ys)), ("+y", max(ys))) if press.y == edge]
+        return sides
 
     def _hopeless(self) -> bool:
         """A brick never placed anywhere whose press failed in ``give_up_after`` different
@@ -366,12 +424,15 @@ class DisassemblySearch:
         if not self.settings.column_argument:
             return None
         rel = self.rel
-        for press, positions in self._windows(cand, state):
+        windows = self._windows(cand, state)
+        for press, positions in windows:
             kinds = [column_kind(rel, cand.brick, k, state) for k in positions]
             open_ones = [(k, top) for k, (kind, top) in zip(positions, kinds, strict=True)
                          if kind != "solid"]
             if not open_ones and not with_support:
-                return Move(cand.brick, "place_down", press, None, margin, "columns")
+                options = tuple(p for p, ks in windows if p != press and all(
+                    column_kind(rel, cand.brick, k, state)[0] == "solid" for k in ks))
+                return Move(cand.brick, "place_down", press, None, margin, "columns", options)
             if with_support and len(open_ones) == 1:
                 k, top = open_ones[0]
                 if (column_kind(rel, cand.brick, k, state)[0] == "pillar"

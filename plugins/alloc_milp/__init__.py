@@ -12,6 +12,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from p2p_core.artifacts import AssemblySequence, TaskPlan
+from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
 from p2p_core.robotics.allocation import AllocationOptions, allocate
 from p2p_core.robotics.allocation.choices import Penalties
@@ -75,7 +76,7 @@ class MilpAllocator:
             self._cell = Workcell.load(resolve_cell(self.params.cell), ik=ik)
         return self._cell
 
-    def options(self) -> AllocationOptions:
+    def options(self, avoid: tuple[AvoidedChoice, ...] = ()) -> AllocationOptions:
         p = self.params
         return AllocationOptions(
             joint_weights=p.joint_weights,
@@ -90,10 +91,12 @@ class MilpAllocator:
             spares_per_type=p.spares_per_type,
             supply_mode=p.supply_mode,
             allocator=self.name,
+            avoid=avoid,
         )
 
-    def allocate(self, design: BrickDesign, sequence: AssemblySequence) -> TaskPlan:
-        return allocate(design, sequence, self.cell, self.options())
+    def allocate(self, design: BrickDesign, sequence: AssemblySequence,
+                 avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:
+        return allocate(design, sequence, self.cell, self.options(avoid))
 
 
 __all__ = ["MilpAllocator", "MilpParams"]

@@ -10,6 +10,7 @@ form for straight moves, toppra for planned paths). See :mod:`.sequential` and
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -44,6 +45,9 @@ class RRTConnectParams(BaseModel):
     timing: str = Field(default="auto", pattern="^(auto|toppra)$", description="auto: "
                         "closed form for straight moves, toppra for planned paths; toppra: "
                         "toppra for every free move")
+    probe_first: bool = Field(default=True, description="first check every skill's "
+                              "waypoints and contact moves without planning free moves: a "
+                              "failing skill is reported in a fraction of the time")
 
 
 class RRTConnectPlanner:
@@ -80,10 +84,15 @@ class RRTConnectPlanner:
             raise StageError(f"the collision world models cell {world.name!r} but the task "
                              f"plan is for cell {cell.name!r}", stage="motion",
                              plugin=self.name)
-        planner = SequentialPlanner(world, task_plan, design, cell, self.settings(), seed,
-                                    self.name)
+        settings = self.settings()
+        if self.params.probe_first:
+            probe = SequentialPlanner(world, task_plan, design, cell,
+                                      replace(settings, probe=True), seed, self.name).run()
+            if not probe.found:
+                return probe.model_copy(update={"time_s": time.perf_counter() - began})
+        planner = SequentialPlanner(world, task_plan, design, cell, settings, seed, self.name)
         result: MotionPlan = planner.run()
-        return result
+        return result.model_copy(update={"time_s": time.perf_counter() - began})
 
 
 def _cell_of(task_plan: TaskPlan) -> Workcell:

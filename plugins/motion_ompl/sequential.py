@@ -85,6 +85,10 @@ class Settings:
     timing: str = "auto"  # auto: closed form for straight paths, toppra otherwise
     back_off_m: float = 0.08
     entry_lifts_m: tuple[float, ...] = (0.01, 0.02, 0.03, 0.05, 0.08)
+    # A probe checks every skill's waypoints and contact moves, scene events included, but
+    # jumps over free moves and times nothing: a failing waypoint shows in a fraction of
+    # the full plan's time (the RRT queries), and the allocation can be re-solved without it.
+    probe: bool = False
 
 
 class PlanFailure(Exception):
@@ -454,7 +458,7 @@ class SequentialPlanner:
         return f" (too close: {', '.join(found[:4])})" if found else ""
 
     def _dwell(self, call: SkillCall, duration: float) -> None:
-        if duration <= 0:
+        if duration <= 0 or self.settings.probe:
             return
         q = self.q[call.arm]
         trajectory = self._trajectory(call.arm, np.array([0.0, duration]), np.stack([q, q]))
@@ -485,6 +489,9 @@ class SequentialPlanner:
         if not world.valid(arm, start):
             raise PlanFailure("invalid_start", "the arm's current configuration is in "
                               f"collision{self._obstacles(arm, start)}")
+        if self.settings.probe:
+            self.q[arm] = goal
+            return
         began = time.perf_counter()
         ok, _ = world.valid_motion(arm, start, goal)
         if ok:
@@ -563,6 +570,11 @@ class SequentialPlanner:
             where = start + fraction * (goal - start)
             raise PlanFailure("failed", f"the straight move {start_name} -> {goal_name} is "
                               f"blocked at {fraction:.0%}{self._obstacles(arm, where)}")
+        if self.settings.probe:
+            self.q[arm] = goal
+            if event is not None:
+                event(arm, goal)
+            return
         timed = time_straight(start, goal, self.contact_limits[arm],
                               self.settings.sample_spacing_m)
         self.q[arm] = goal

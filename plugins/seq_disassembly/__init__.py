@@ -6,6 +6,8 @@ without any plugin); this class owns the settings a config can change.
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from p2p_core.artifacts import AssemblySequence
@@ -49,6 +51,12 @@ class DisassemblyParams(BaseModel):
         default=2, ge=0, le=64,
         description="bricks that far beside the pressed brick may stand this many layers "
                     "above it (below, for place-up), not more")
+    press_options: Literal["solid", "checked"] = Field(
+        default="checked",
+        description="other press footprints each unsupported place-down may use, so the "
+                    "allocation can grasp from more sides: 'solid' only those over solid "
+                    "columns (free), 'checked' also one per side of the brick that passes "
+                    "the force model (one batch after the search)")
     support_from_below_min_layer: int = Field(
         default=0, ge=0, le=64,
         description="lowest layer a support arm may push up under (0: any); the GP4 cell's "
@@ -73,6 +81,7 @@ class DisassemblySequencer:
             support_from_below_min_layer=p.support_from_below_min_layer,
             give_up_after=p.give_up_after, small_press=p.small_press,
             tool_side=ToolSide(p.tool_side_studs, p.tool_side_layers),
+            press_options=p.press_options,
         )
 
     def sequence(

@@ -66,6 +66,6 @@ def test_a_killed_run_resumes_from_its_cache(prefect_api_url, tmp_path):
     for name in ("ranking.json", *[p.name for p in clean_dir.glob("c*-sequence.json")]):
         resumed = json.loads((run_dir / name).read_text())
         fresh = json.loads((clean_dir / name).read_text())
-        for volatile in ("time_s", "entries"):
+        for volatile in ("time_s", "press_options_time_s", "entries"):
             resumed.pop(volatile, None), fresh.pop(volatile, None)
         assert resumed == fresh, name

@@ -25,8 +25,10 @@ def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) ->
     assert sequence.found, sequence.reason
     plan = stages.allocate(design, sequence)
     assert plan.feasible, plan.reason
-    motion = stages.plan_motion(design, plan)
+    moved = stages.move(design, sequence, plan)  # re-allocated where motion planning fails
+    plan, motion = moved.plan, moved.motion
     assert motion.found, motion.failure
+    assert len(plan.avoided) == moved.reallocations
     tpg = stages.schedule(plan, motion)
     assert tpg.found, tpg.reason
     world = strict_backend().world(design)

@@ -40,7 +40,8 @@ def test_every_apexmr_task_gets_a_sequence_that_replays(name: str) -> None:
     assert sequence.found, (sequence.reason, sequence.unplaceable[:3])
     report = replay_sequence(design, sequence, piqp(), stability_every=EVERY.get(name, 1))
     assert report.ok, report.summary()
-    assert sequence.stability_evaluations <= 4 * len(design.bricks)
+    search = sequence.stability_evaluations - sequence.press_options_evaluations
+    assert search <= 4 * len(design.bricks)
 
 
 def _rests_on(design: BrickDesign, placed: list[int], brick: Brick) -> list[Brick]:

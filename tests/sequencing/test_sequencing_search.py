@@ -27,7 +27,8 @@ STAIR = design(*[(2, 4, 0, 2 * k, k) for k in range(5)])
 
 
 def same_plan(a: AssemblySequence, b: AssemblySequence) -> bool:
-    return a.model_dump(exclude={"time_s"}) == b.model_dump(exclude={"time_s"})
+    clock = {"time_s", "press_options_time_s"}
+    return a.model_dump(exclude=clock) == b.model_dump(exclude=clock)
 
 
 def test_a_tower_is_built_bottom_up_from_geometry_alone() -> None:

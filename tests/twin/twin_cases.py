@@ -60,7 +60,8 @@ def full_plan(structure: str) -> tuple[BrickDesign, MotionPlan | None, TemporalP
     plan = stages.allocate(design, sequence)
     if not plan.feasible:
         return design, None, None, f"allocation infeasible: {plan.reason}"
-    motion = stages.plan_motion(design, plan)
+    moved = stages.move(design, sequence, plan)
+    plan, motion = moved.plan, moved.motion
     if not motion.found:
         return design, motion, None, f"no motion plan: {motion.failure}"
     tpg = stages.schedule(plan, motion)

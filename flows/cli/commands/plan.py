@@ -70,7 +70,7 @@ def check_installed(config: P2PConfig) -> None:
 def _timed(times: dict[str, float], key: str, call: Any) -> Any:
     began = time.perf_counter()
     result = call()
-    times[key] = time.perf_counter() - began
+    times[key] = times.get(key, 0.0) + time.perf_counter() - began  # re-allocations add up
     return result
 
 
@@ -94,9 +94,14 @@ def run(args: argparse.Namespace) -> int:
         if not plan.feasible:
             reason = f"task allocation infeasible: {plan.reason}"
         else:
-            motion: MotionPlan = _timed(times, "motion",
-                                        lambda: stages.plan_motion(design, plan))
-            artifacts["motion"] = motion
+            moved = stages.move(
+                design, sequence, plan,
+                allocate=lambda avoid: _timed(
+                    times, "allocation", lambda: stages.allocate(design, sequence, avoid)),
+                plan_motion=lambda p: _timed(times, "motion",
+                                             lambda: stages.plan_motion(design, p)))
+            plan, motion = moved.plan, moved.motion
+            artifacts["allocation"], artifacts["motion"] = plan, motion
             if not motion.found:
                 reason = f"no motion plan: {motion.failure}"
             else:
@@ -166,6 +171,7 @@ def _summary(artifacts: dict[str, Any], times: dict[str, float], reason: str,
     if plan is not None:
         data["steps"] = len(plan.steps)
         data["arms"] = list(plan.arms)
+        data["avoided_choices"] = len(plan.avoided)
     return data
 
 

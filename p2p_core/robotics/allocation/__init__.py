@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep
-from p2p_core.artifacts.taskplan import StepIssue, SupplyBrick, TaskPlan
+from p2p_core.artifacts.taskplan import AvoidedChoice, StepIssue, SupplyBrick, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import DesignError, SolverError
+from p2p_core.robotics.allocation.avoid import avoided_issues, without
 from p2p_core.robotics.allocation.checker import Violation, check_plan
 from p2p_core.robotics.allocation.choices import Penalties, place_choices, support_choices
 from p2p_core.robotics.allocation.diagnose import diagnose
@@ -61,6 +62,7 @@ class AllocationOptions:
     search_placement: bool = True  # move the design if steps are unreachable when centred
     site: SiteOptions = field(default_factory=SiteOptions)
     allocator: str = "milp"
+    avoid: tuple[AvoidedChoice, ...] = ()  # choices motion planning failed on (see .avoid)
 
 
 def _base_plan(cell: Workcell, offset: tuple[int, int], options: AllocationOptions,
@@ -68,7 +70,7 @@ def _base_plan(cell: Workcell, offset: tuple[int, int], options: AllocationOptio
     return TaskPlan(
         cell=cell.name, cell_file=str(cell.path or ""), arms=tuple(a.name for a in cell.arms),
         home_q_rad=tuple(tuple(float(v) for v in a.home_q) for a in cell.arms),
-        plate_offset_studs=offset, allocator=options.allocator, **fields,
+        plate_offset_studs=offset, allocator=options.allocator, avoided=options.avoid, **fields,
     )
 
 
@@ -126,6 +128,9 @@ def allocate(design: BrickDesign, sequence: AssemblySequence, cell: Workcell,
     place = place_choices(problem, options.penalties, options.prune_grasps)
     support = support_choices(problem, options.prune_grasps)
     issues = diagnose(problem, place, support)
+    if not issues and options.avoid:
+        place, support = without(place, support, options.avoid)
+        issues = avoided_issues(problem, place, support, options.avoid)
     if issues:
         return infeasible(issues[0].reason, issues, supply=supply, ik_time_s=ik_time,
                           placement=placement)

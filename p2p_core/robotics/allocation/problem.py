@@ -243,17 +243,20 @@ def fit_problem(design: BrickDesign, cell: Workcell, offset: tuple[int, int]) ->
 
 def press_grasps(step: AssemblyStep, pose: BrickPose, offset: tuple[int, int],
                  match: bool) -> tuple[tuple[Grasp, ...], str]:
-    """The grasps whose two-stud tool window is the sequence's press footprint (the press the
-    stability check assumed); all grasps when none matches or matching is off."""
+    """The grasps whose two-stud tool window is the sequence's press footprint or one of its
+    press options (presses the stability check covered); all grasps when none matches or
+    matching is off."""
     every = part_grasps(*pose.part)
     if not match:
         return every, ""
-    press = {(i + offset[0], j + offset[1])
-             for i in range(step.press_x, step.press_x + step.press_h)
-             for j in range(step.press_y, step.press_y + step.press_w)}
-    matching = tuple(g for g in every if grasp_window(pose, g) == press)
+    footprints = [(step.press_x, step.press_y, step.press_h, step.press_w),
+                  *((o.x, o.y, o.h, o.w) for o in step.press_options)]
+    covered = [{(i + offset[0], j + offset[1]) for i in range(x, x + h) for j in range(y, y + w)}
+               for x, y, h, w in footprints]
+    matching = tuple(g for g in every if grasp_window(pose, g) in covered)
     if matching:
         return matching, ""
+    press = covered[0]
     touching = tuple(g for g in every if grasp_window(pose, g) & press)
     if touching:
         return touching, "no grasp window equals the press footprint; using grasps over it"

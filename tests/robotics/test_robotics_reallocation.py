@@ -1,0 +1,94 @@
+"""Re-allocation after a motion failure: the failed skill's choice is left out, recorded in
+the task plan, and the loop stops when there is nothing else to try."""
+
+from __future__ import annotations
+
+import pytest
+from apexmr_sequences import apexmr_sequence
+
+from p2p_core.artifacts import MotionPlan, TaskPlan
+from p2p_core.artifacts.taskplan import AvoidedChoice
+from p2p_core.formats import load_design
+from p2p_core.robotics.allocation import AllocationOptions, allocate, check_plan
+from p2p_core.robotics.allocation.avoid import avoided_choice, move_or_reallocate
+
+from p2p_test_support import structure_path
+
+
+@pytest.fixture(scope="module")
+def faucet(cell):  # type: ignore[no-untyped-def]
+    design = load_design(structure_path("apexmr_faucet_pedestal")).design
+    sequence = apexmr_sequence("apexmr_faucet_pedestal", design)
+    return design, sequence, allocate(design, sequence, cell)
+
+
+def _failed_on(plan: TaskPlan, skill: str) -> MotionPlan:
+    call = next(c for c in plan.skills if c.skill == skill)
+    return MotionPlan(found=False, failed_step=call.step, failed_skill=call.id,
+                      failed_status="invalid_goal",
+                      failure=f"step {call.step}, skill {call.id} ({skill}): in collision")
+
+
+def test_a_failed_support_is_handed_to_the_other_arm(faucet, cell) -> None:  # type: ignore[no-untyped-def]
+    design, sequence, plan = faucet
+    motion = _failed_on(plan, "support_bottom")
+    choice = avoided_choice(plan, motion)
+    assert choice is not None and choice.kind == "support"
+    step = next(s for s in plan.steps if s.step == choice.step)
+    assert choice.arm == step.support_arm and "in collision" in choice.reason
+
+    again = allocate(design, sequence, cell, AllocationOptions(avoid=(choice,)))
+    assert again.feasible and again.avoided == (choice,)
+    moved = next(s for s in again.steps if s.step == choice.step)
+    assert (moved.support_arm, moved.support_grasp) != (step.support_arm, step.support_grasp)
+    assert check_plan(again, design, sequence, cell) == []
+
+
+def test_a_step_with_no_choice_left_is_infeasible_and_says_why(faucet, cell) -> None:  # type: ignore[no-untyped-def]
+    design, sequence, _ = faucet
+    both = tuple(AvoidedChoice(step=0, arm=arm, kind="place", reason=f"arm {arm} blocked")
+                 for arm in (0, 1))
+    again = allocate(design, sequence, cell, AllocationOptions(avoid=both))
+    assert not again.feasible
+    assert again.reason.startswith("step 0 (brick ")
+    assert "no way left to place it" in again.reason and "arm 1 blocked" in again.reason
+
+
+def test_the_loop_reallocates_until_the_motions_are_found(faucet) -> None:  # type: ignore[no-untyped-def]
+    _, _, plan = faucet
+    asked: list[tuple[AvoidedChoice, ...]] = []
+
+    def move(p: TaskPlan) -> MotionPlan:
+        return _failed_on(p, "support_bottom") if not p.avoided else MotionPlan(found=True)
+
+    def reallocate(avoid: tuple[AvoidedChoice, ...]) -> TaskPlan:
+        asked.append(avoid)
+        return plan.model_copy(update={"avoided": avoid})
+
+    result = move_or_reallocate(plan, move, reallocate, rounds=4)
+    assert result.motion.found and result.reallocations == 1
+    assert len(asked) == 1 and asked[0][0].kind == "support"
+    assert result.plan.avoided == asked[0]
+
+
+def test_the_loop_stops_when_the_allocator_repeats_a_choice_or_runs_out(faucet) -> None:  # type: ignore[no-untyped-def]
+    _, _, plan = faucet
+    calls = []
+
+    def move(p: TaskPlan) -> MotionPlan:
+        calls.append(p)
+        return _failed_on(p, "support_bottom")
+
+    # an allocator that ignores ``avoid`` makes the same choice: one re-allocation, then stop
+    ignoring = move_or_reallocate(plan, move, lambda avoid: plan.model_copy(
+        update={"avoided": avoid}), rounds=4)
+    assert not ignoring.motion.found and ignoring.reallocations == 1 and len(calls) == 2
+
+    # an infeasible re-allocation keeps the last plan and says why in the failure
+    stuck = move_or_reallocate(plan, move, lambda avoid: plan.model_copy(
+        update={"feasible": False, "reason": "step 3: no way left"}), rounds=4)
+    assert stuck.plan is plan and stuck.reallocations == 1
+    assert stuck.motion.failure.endswith("re-allocated without that choice: step 3: no way left")
+
+    never = move_or_reallocate(plan, move, lambda avoid: pytest.fail("no rounds"), rounds=0)
+    assert never.reallocations == 0
