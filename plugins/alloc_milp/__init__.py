@@ -37,6 +37,9 @@ class MilpParams(BaseModel):
     balance_formulation: Literal["pairs", "windows"] = Field(
         default="pairs", description="the MILP's load-balance terms as flows over pairs of "
         "consecutive steps' states (tight), or as zmax/zmin per window (APEX-MR's, weak)")
+    handoff_weight: float = Field(default=10.0, ge=0, description="rad per pair of "
+                                  "consecutive steps where the arm picking the second brick "
+                                  "places or supports the first (it cannot pick ahead)")
     handover_penalty: float = Field(default=2.0, ge=0, description="rad added per handover")
     relay_penalty: float = Field(default=4.0, ge=0, description="rad added per relay")
     joint_weights: tuple[float, ...] | None = Field(
@@ -81,7 +84,7 @@ class MilpAllocator:
         return AllocationOptions(
             joint_weights=p.joint_weights,
             weights=Weights(p.balance_window, p.balance_weight, p.total_balance_weight,
-                            p.balance_formulation),
+                            p.balance_formulation, p.handoff_weight),
             penalties=Penalties(p.handover_penalty, p.relay_penalty),
             time_limit_s=p.time_limit_s,
             prune_grasps=p.prune_grasps,

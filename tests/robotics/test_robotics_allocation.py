@@ -136,6 +136,7 @@ def test_both_milp_formulations_find_the_same_optimum(faucet, procedural, cell):
     cases = [(design, sequence, plan, {}), (*procedural("pot_s0"), {})]
     for window in (1, 2):
         cases.append((design, sequence, None, {"window": window}))
+        cases.append((design, sequence, None, {"window": window, "handoff_weight": 10.0}))
     for design, sequence, pairs, weights in cases:
         if pairs is None:
             pairs = allocate(design, sequence, cell, AllocationOptions(weights=Weights(**weights)))
@@ -239,3 +240,24 @@ def test_the_task_plan_round_trips_exactly(faucet, tmp_path):
     plan = faucet[2]
     again = load_artifact(plan.save(tmp_path / "plan.json"))
     assert isinstance(again, TaskPlan) and again == plan
+
+
+def test_the_handoff_term_lets_the_next_picker_pick_ahead(cell):
+    from p2p_core import registry
+    from p2p_core.robotics.allocation.milp import Weights
+    from p2p_core.sequencing import SearchSettings, sequence_design
+
+    design = _design("apexmr_cliff")
+    sequence = sequence_design(design, registry.create("stability", "piqp"), 0,
+                               SearchSettings(small_press=True))
+
+    def blocked(weight: float) -> int:
+        plan = allocate(design, sequence, cell,
+                        AllocationOptions(weights=Weights(handoff_weight=weight)))
+        assert plan.feasible and plan.checked
+        pairs = zip(plan.steps, plan.steps[1:], strict=False)
+        return sum(b.pick_arm in (a.place_arm, a.support_arm) for a, b in pairs)
+
+    # the arm that picks the next brick is busy placing or holding this one: it cannot pick
+    # while the other arm works, and the two-arm schedule loses that overlap
+    assert blocked(10.0) < blocked(0.0)

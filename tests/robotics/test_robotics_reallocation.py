@@ -51,7 +51,8 @@ def test_a_step_with_no_choice_left_is_infeasible_and_says_why(faucet, cell) -> 
     again = allocate(design, sequence, cell, AllocationOptions(avoid=both))
     assert not again.feasible
     assert again.reason.startswith("step 0 (brick ")
-    assert "no way left to place it" in again.reason and "arm 1 blocked" in again.reason
+    assert "no way left to place it" in again.reason and "2 of them for this step" in again.reason
+    assert [a.reason for a in again.avoided] == ["arm 0 blocked", "arm 1 blocked"]
 
 
 def test_the_loop_reallocates_until_the_motions_are_found(faucet) -> None:  # type: ignore[no-untyped-def]
@@ -79,9 +80,9 @@ def test_the_loop_stops_when_the_allocator_repeats_a_choice_or_runs_out(faucet) 
         calls.append(p)
         return _failed_on(p, "support_bottom")
 
-    # an allocator that ignores ``avoid`` makes the same choice: one re-allocation, then stop
-    ignoring = move_or_reallocate(plan, move, lambda avoid: plan.model_copy(
-        update={"avoided": avoid}), rounds=4)
+    # an allocator that ignores ``avoid`` (and does not record it) makes the same choice:
+    # one re-allocation, then stop
+    ignoring = move_or_reallocate(plan, move, lambda avoid: plan, rounds=4)
     assert not ignoring.motion.found and ignoring.reallocations == 1 and len(calls) == 2
 
     # an infeasible re-allocation keeps the last plan and says why in the failure

@@ -17,7 +17,7 @@ from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep
 from p2p_core.artifacts.taskplan import AvoidedChoice, StepIssue, SupplyBrick, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import DesignError, SolverError
-from p2p_core.robotics.allocation.avoid import avoided_issues, without
+from p2p_core.robotics.allocation.avoid import avoided_issues
 from p2p_core.robotics.allocation.checker import Violation, check_plan
 from p2p_core.robotics.allocation.choices import Penalties, place_choices, support_choices
 from p2p_core.robotics.allocation.diagnose import diagnose
@@ -125,12 +125,11 @@ def allocate(design: BrickDesign, sequence: AssemblySequence, cell: Workcell,
     if supply_problem:
         return infeasible(supply_problem, supply=supply, ik_time_s=ik_time, placement=placement)
 
-    place = place_choices(problem, options.penalties, options.prune_grasps)
-    support = support_choices(problem, options.prune_grasps)
-    issues = diagnose(problem, place, support)
-    if not issues and options.avoid:
-        place, support = without(place, support, options.avoid)
-        issues = avoided_issues(problem, place, support, options.avoid)
+    place = place_choices(problem, options.penalties, options.prune_grasps, options.avoid)
+    support = support_choices(problem, options.prune_grasps, options.avoid)
+    # avoided choices come from a feasible allocation: a step they empty is empty for them
+    issues = (avoided_issues(problem, place, support, options.avoid) if options.avoid
+              else diagnose(problem, place, support))
     if issues:
         return infeasible(issues[0].reason, issues, supply=supply, ik_time_s=ik_time,
                           placement=placement)

@@ -3,9 +3,10 @@
 The allocation's cost tables know reach, joint limits and the plate, not every collision: an
 arm can reach a support cell, yet its tool's approach may clip a brick beside it. When the
 motion planner fails on a skill, :func:`avoided_choice` turns that skill back into the
-allocation choice behind it (which arm, grasp, supply brick or transfer), :func:`without`
-drops that choice from the MILP's columns, and :func:`move_or_reallocate` repeats
-allocation and motion planning a few rounds. Every left-out choice is recorded in the task
+allocation choice behind it (which arm, grasp, supply brick or transfer), the allocation
+leaves it out of the MILP's columns (before keeping the cheapest grasp of each, so another
+grasp of the same arm stays; :func:`~.choices.avoids_place`), and :func:`move_or_reallocate`
+repeats allocation and motion planning a few rounds. Every left-out choice is recorded in the task
 plan (``TaskPlan.avoided``) with the failure that caused it.
 """
 
@@ -20,17 +21,19 @@ from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice
 from p2p_core.robotics.allocation.problem import Problem
 
 
-def avoided_choice(plan: TaskPlan, motion: MotionPlan) -> AvoidedChoice | None:
+def avoided_choice(plan: TaskPlan, motion: MotionPlan,
+                   already: tuple[AvoidedChoice, ...] = ()) -> AvoidedChoice | None:
     """The allocation choice behind the skill ``motion`` failed on; None when there is
-    none (no failure, or a move no allocation choice decides, such as going home)."""
+    none (no failure, or a move no allocation choice decides, such as going home), or when
+    it was avoided before (``already`` or ``plan.avoided``: the allocator ignored it)."""
     if motion.found or motion.failed_skill is None:
         return None
     call = next((c for c in plan.skills if c.id == motion.failed_skill), None)
     if call is None:
         return None
     choice = _choice_of(call, plan)
-    if choice is None or choice in {_unreasoned(a) for a in plan.avoided}:
-        return None  # the same choice again: the allocator ignored it, stop
+    if choice is None or choice in {_unreasoned(a) for a in (*already, *plan.avoided)}:
+        return None
     return choice.model_copy(update={"reason": motion.failure})
 
 
@@ -56,33 +59,6 @@ def _choice_of(call: SkillCall, plan: TaskPlan) -> AvoidedChoice | None:
     return None
 
 
-def without(place: list[PlaceChoice], support: list[SupportChoice],
-            avoid: tuple[AvoidedChoice, ...]) -> tuple[list[PlaceChoice], list[SupportChoice]]:
-    """The columns left once every avoided choice is taken out."""
-    if not avoid:
-        return place, support
-    return ([c for c in place if not any(_hits_place(a, c) for a in avoid)],
-            [s for s in support if not any(_hits_support(a, s) for a in avoid)])
-
-
-def _hits_place(a: AvoidedChoice, c: PlaceChoice) -> bool:
-    if a.step != c.step:
-        return False
-    if a.kind == "place":
-        return c.arm == a.arm and (a.grasp is None or c.grasp == a.grasp)
-    if a.kind == "pick":
-        return (c.pick_arm == a.arm and (a.supply is None or c.supply == a.supply)
-                and (a.grasp is None or c.pick_grasp == a.grasp))
-    if a.kind in ("handover", "relay"):
-        return c.transfer == a.kind and a.arm in (c.arm, c.pick_arm)
-    return False
-
-
-def _hits_support(a: AvoidedChoice, s: SupportChoice) -> bool:
-    return (a.kind == "support" and a.step == s.step and a.arm == s.arm
-            and (a.grasp is None or s.side * 7 == a.grasp))
-
-
 def avoided_issues(problem: Problem, place: list[PlaceChoice], support: list[SupportChoice],
                    avoid: tuple[AvoidedChoice, ...]) -> list[StepIssue]:
     """Steps left with no way to place (or hold) them once the avoided choices are out."""
@@ -93,11 +69,11 @@ def avoided_issues(problem: Problem, place: list[PlaceChoice], support: list[Sup
         missing = ("place" if spec.step not in placed else
                    "support" if spec.support is not None and spec.step not in held else "")
         if missing:
-            failed = [a.reason for a in avoid if a.step == spec.step] or [a.reason
-                                                                          for a in avoid]
+            mine = sum(a.step == spec.step for a in avoid)
             issues.append(StepIssue(step=spec.step, brick=spec.brick, reason=(
                 f"step {spec.step} (brick {spec.brick}): no way left to {missing} it once the "
-                f"choices motion planning failed on are left out (last: {failed[-1]})")))
+                f"{len(avoid)} choices motion planning failed on are left out ({mine} of them "
+                "for this step; TaskPlan.avoided has each failure)")))
     return issues
 
 
@@ -121,11 +97,13 @@ def move_or_reallocate(
     with the last motion failure, which then says so."""
     motion = move(plan)
     done = 0
+    avoid = plan.avoided
     while done < rounds:
-        choice = avoided_choice(plan, motion)
+        choice = avoided_choice(plan, motion, avoid)
         if choice is None:
             break
-        again = reallocate((*plan.avoided, choice))
+        avoid = (*avoid, choice)
+        again = reallocate(avoid)
         done += 1
         if not again.feasible:
             note = f"; re-allocated without that choice: {again.reason}"

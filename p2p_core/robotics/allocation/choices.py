@@ -22,6 +22,7 @@ from typing import Literal
 
 import numpy as np
 
+from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.robotics.allocation.problem import CostArrays, Problem, StepSpec
 from p2p_core.robotics.placement import N_SIDES
 
@@ -54,7 +55,29 @@ class Penalties:
     relay: float = 4.0
 
 
-def place_choices(problem: Problem, penalties: Penalties, prune: bool) -> list[PlaceChoice]:
+def avoids_place(a: AvoidedChoice, c: PlaceChoice) -> bool:
+    """Whether avoided choice ``a`` (see :mod:`.avoid`) rules out column ``c``."""
+    if a.step != c.step:
+        return False
+    if a.kind == "place":
+        return c.arm == a.arm and (a.grasp is None or c.grasp == a.grasp)
+    if a.kind == "pick":
+        return (c.pick_arm == a.arm and (a.supply is None or c.supply == a.supply)
+                and (a.grasp is None or c.pick_grasp == a.grasp))
+    if a.kind in ("handover", "relay"):
+        return c.transfer == a.kind and a.arm in (c.arm, c.pick_arm)
+    return False
+
+
+def avoids_support(a: AvoidedChoice, s: SupportChoice) -> bool:
+    return (a.kind == "support" and a.step == s.step and a.arm == s.arm
+            and (a.grasp is None or s.side * 7 == a.grasp))
+
+
+def place_choices(problem: Problem, penalties: Penalties, prune: bool,
+                  avoid: tuple[AvoidedChoice, ...] = ()) -> list[PlaceChoice]:
+    """The MILP's place columns; with ``prune`` only the cheapest grasp per (arm, step,
+    supply brick), chosen among the columns ``avoid`` leaves."""
     arrays = problem.arrays()
     by_part: dict[tuple[int, int], list[int]] = {}
     for index, (_, pose) in enumerate(problem.supply):
@@ -81,8 +104,21 @@ def place_choices(problem: Problem, penalties: Penalties, prune: bool) -> list[P
             table = _step_table(problem, arrays, penalties, spec, arm, supply, grasps, place,
                                 handovers[(arm, spec.pose.part)], relays[(arm, spec.pose.part)])
             table = (table[0] + restock[spec.pose.part][:, None], *table[1:])
-            choices += _columns(spec, arm, supply, grasps, table, prune)
+            mine = [a for a in avoid if a.step == spec.step]
+            columns = _columns(spec, arm, supply, grasps, table, prune and not mine)
+            if mine:
+                columns = [c for c in columns if not any(avoids_place(a, c) for a in mine)]
+                columns = _cheapest_per_supply(columns) if prune else columns
+            choices += columns
     return choices
+
+
+def _cheapest_per_supply(columns: list[PlaceChoice]) -> list[PlaceChoice]:
+    best: dict[int, PlaceChoice] = {}
+    for c in columns:
+        if c.supply not in best or c.cost < best[c.supply].cost:
+            best[c.supply] = c
+    return [best[k] for k in sorted(best)]
 
 
 @dataclass(frozen=True)
@@ -165,7 +201,8 @@ def _columns(spec: StepSpec, arm: int, supply: np.ndarray, grasps: np.ndarray,
             for r, c in pairs]
 
 
-def support_choices(problem: Problem, prune: bool) -> list[SupportChoice]:
+def support_choices(problem: Problem, prune: bool, avoid: tuple[AvoidedChoice, ...] = ()
+                    ) -> list[SupportChoice]:
     arrays = problem.arrays()
     choices = []
     for spec in problem.steps:
@@ -175,6 +212,7 @@ def support_choices(problem: Problem, prune: bool) -> list[SupportChoice]:
             costs = arrays.support[arm][spec.step]
             found = [SupportChoice(arm, spec.step, side, float(costs[side]))
                      for side in range(N_SIDES) if np.isfinite(costs[side])]
+            found = [c for c in found if not any(avoids_support(a, c) for a in avoid)]
             if prune and found:
                 found = [min(found, key=lambda c: c.cost)]
             choices += found

@@ -5,6 +5,7 @@ choice (arm, step, grasp). The model (APEX-MR's, with a load-balance term per sl
 ``W_k`` of steps and optionally one for the whole plan):
 
     minimise   sum c x + sum s y + w_win sum_k (zmax_k - zmin_k) + w_all (Zmax - Zmin)
+               + w_hand sum_j [the arm picking step j+1's brick places or supports step j]
     subject to sum_{i,t,g} x_ijtg = 1                    every step j placed by one arm
                sum_{t,g} x_ijtg + sum_g y_ijg <= 1      an arm never places and supports j
                sum_{i,g} y_ijg = S_j                     S_j = 1 where the sequence asks
@@ -25,7 +26,10 @@ Two formulations of the same model (the same optimum; a test compares them):
   penalty ``w_win (max_i - min_i)`` of the arms' work in the two steps as its cost. This is
   the shortest-path network of the window terms: without single-brick capacities its LP
   relaxation is integral, and with them it stays tight, so HiGHS solves 150 steps at the
-  root. Longer windows use ``windows``.
+  root. Longer windows use ``windows``. The hand-off term (``handoff_weight``: the next
+  placer is busy in this step, so it cannot pick its brick while this one is placed, and
+  the two-arm schedule loses that overlap) is a cost on the same pair flows (``windows``
+  linearises it with one continuous ``h`` per step and arm).
 
 A pick from a station has no capacity row, so only the cheapest station column of each
 (arm, step) is kept (exact). Brick types match by construction (a step only has columns for
@@ -59,6 +63,9 @@ class Weights:
     window_weight: float = 20.0
     total_weight: float = 0.0
     formulation: Formulation = "pairs"
+    # per pair of consecutive steps whose second brick's picker is busy in the first
+    # (placing or supporting): it cannot pick ahead while the other arm places
+    handoff_weight: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -169,9 +176,15 @@ class _Model:
         self.places: dict[tuple[int, int], list[int]] = {}
         self.supports: dict[tuple[int, int], list[int]] = {}
         by_supply: dict[int, list[int]] = {}
+        # the arm that picks the brick when ``arm`` places ``step`` (the other arm for a
+        # handover), by the cheapest column: the hand-off term asks whether it is free
+        self.picker: dict[tuple[int, int], int] = {}
+        cheapest: dict[tuple[int, int], float] = {}
         for col, c in enumerate(place):
             self.places.setdefault((c.arm, c.step), []).append(col)
             by_supply.setdefault(c.supply, []).append(col)
+            if c.cost < cheapest.get((c.arm, c.step), np.inf):
+                cheapest[(c.arm, c.step)], self.picker[(c.arm, c.step)] = c.cost, c.pick_arm
         for offset, s in enumerate(support):
             self.supports.setdefault((s.arm, s.step), []).append(len(place) + offset)
         for supply, cols in by_supply.items():
@@ -219,9 +232,11 @@ class _Model:
                 if self.needs_support[j]:
                     held = [u[j][k] for k, s in enumerate(options) if s[1] == arm]
                     self._linked(self.supports.get((arm, j), []), held)
-        if window == 2 and weight > 0:
+        handoff = self.weights.handoff_weight if self.balanced else 0.0
+        if (window == 2 and weight > 0) or handoff > 0:
             for j in range(self.n_steps - 1):
-                self._pair_flows(weight, states[j], states[j + 1], u[j], u[j + 1])
+                self._pair_flows(weight if window == 2 else 0.0, handoff, j, states[j],
+                                 states[j + 1], u[j], u[j + 1])
 
         def total(arm: int) -> list[tuple[int, float]]:
             return [(u[j][k], float(self.work(s)[arm]))
@@ -229,10 +244,14 @@ class _Model:
 
         self._total(total)
 
-    def _pair_flows(self, weight: float, first: list[tuple[int, int | None]],
-                    second: list[tuple[int, int | None]], u1: list[int], u2: list[int]) -> None:
-        flows = [[self.add_column(weight * float(np.ptp(self.work(a) + self.work(b))),
-                                  integer=False) for b in second] for a in first]
+    def _pair_flows(self, weight: float, handoff: float, step: int,
+                    first: list[tuple[int, int | None]], second: list[tuple[int, int | None]],
+                    u1: list[int], u2: list[int]) -> None:
+        def cost(a: tuple[int, int | None], b: tuple[int, int | None]) -> float:
+            busy = handoff if self.picker[(b[0], step + 1)] in a else 0.0
+            return weight * float(np.ptp(self.work(a) + self.work(b))) + busy
+
+        flows = [[self.add_column(cost(a, b), integer=False) for b in second] for a in first]
         for k, row in enumerate(flows):
             self._linked(row, [u1[k]])
         for k in range(len(second)):
@@ -268,7 +287,24 @@ class _Model:
             weight = self.weights.window_weight
             for k in range(self.n_steps - window + 1):
                 self._spread(weight, partial(_in_window, work, range(k, k + window)))
+            if self.weights.handoff_weight > 0:
+                self._handoffs(assigned, work)
         self._total(partial(_in_window, work, range(self.n_steps)))
+
+    def _handoffs(self, assigned: dict[tuple[int, int], int],
+                  work: Callable[[int, range], list[tuple[int, float]]]) -> None:
+        """h_ij >= busy_ij + picks_i,j+1 - 1 at ``handoff_weight``: arm i places or supports
+        step j and picks step j+1's brick (the pairs formulation's term, linearised)."""
+        for j in range(self.n_steps - 1):
+            for arm in range(self.n_arms):
+                picks = [assigned[(i, j + 1)] for i in range(self.n_arms)
+                         if (i, j + 1) in assigned and self.picker[(i, j + 1)] == arm]
+                busy = [c for c, _ in work(arm, range(j, j + 1))]
+                if not picks or not busy:
+                    continue
+                h = self.add_column(self.weights.handoff_weight, integer=False)
+                self.rows.add([*busy, *picks, h], [1.0] * (len(busy) + len(picks)) + [-1.0],
+                              -np.inf, 1.0)
 
     # -- shared -----------------------------------------------------------------------------
 
