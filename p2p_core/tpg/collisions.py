@@ -90,25 +90,27 @@ def _set_loads(world: CollisionWorld, nodes: PlanNodes, loads: dict[int, NodeLoa
 
 
 def _overlap(a: Array, b: Array, margin: float) -> Array:
-    """Any body of ``a (..., Ba, 6)`` within ``margin`` of any body of ``b (..., Bb, 6)``."""
-    lo_a, hi_a = a[..., :, None, :3], a[..., :, None, 3:]
-    lo_b, hi_b = b[..., None, :, :3], b[..., None, :, 3:]
-    close = np.all((lo_a <= hi_b + margin) & (lo_b <= hi_a + margin), axis=-1)
-    result: Array = close.any(axis=(-1, -2))
-    return result
+    """Any body of ``a (..., Ba, 6)`` within ``margin`` of any body of ``b (..., Bb, 6)``.
+
+    Axis by axis: y and z are compared only for the body pairs that x left close."""
+    shape = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
+    a = np.broadcast_to(a, (*shape, *a.shape[-2:])).reshape(-1, *a.shape[-2:])
+    b = np.broadcast_to(b, (*shape, *b.shape[-2:])).reshape(-1, *b.shape[-2:])
+    close = ((a[:, :, None, 0] <= b[:, None, :, 3] + margin)
+             & (b[:, None, :, 0] <= a[:, :, None, 3] + margin))
+    p, ka, kb = np.nonzero(close)
+    for axis in (1, 2):
+        keep = ((a[p, ka, axis] <= b[p, kb, axis + 3] + margin)
+                & (b[p, kb, axis] <= a[p, ka, axis + 3] + margin))
+        p, ka, kb = p[keep], ka[keep], kb[keep]
+    result = np.zeros(len(a), dtype=bool)
+    result[p] = True
+    out: Array = result.reshape(shape)
+    return out
 
 
 def _whole(boxes: Array) -> Array:
     return np.concatenate([boxes[..., :3].min(axis=-2), boxes[..., 3:].max(axis=-2)], axis=-1)
-
-
-def _whole_near(a: Array, b: Array, margin: float) -> Array:
-    """``(U, V)``: node pairs whose whole-arm boxes come within ``margin`` (the bodies are
-    compared by the world's own broad phase, only for the pairs actually checked)."""
-    whole_a, whole_b = _whole(a), _whole(b)
-    result: Array = np.all((whole_a[:, None, :3] <= whole_b[None, :, 3:] + margin)
-                           & (whole_b[None, :, :3] <= whole_a[:, None, 3:] + margin), axis=-1)
-    return result
 
 
 def _pairs_near(a: Array, b: Array, margin: float, budget: int = 4_000_000) -> Array:
@@ -177,7 +179,7 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
     v_idx = np.flatnonzero(near_j)
     if v_idx.size == 0:
         return []
-    near = _whole_near(boxes.boxes[i][u_idx], box_j[v_idx], margin)  # (U, V)
+    near = _pairs_near(boxes.boxes[i][u_idx], box_j[v_idx], margin)  # (U, V)
     stats.candidate_pairs += int(near.sum())
     if not near.any():
         return []

@@ -41,6 +41,9 @@ TABLE_THICKNESS_M = 0.02
 HELD_REACH_M = 0.08
 
 
+COARSE_SAMPLES = 8  # samples of an edge checked before the rest (valid_motion)
+
+
 @dataclass
 class _Static:
     key: str
@@ -434,9 +437,25 @@ class PybulletWorld:
         length = float(displacement_bound(end - start, self._levers[arm]))
         count = samples_needed(length, self.resolution_m)
         s = np.linspace(0.0, 1.0, count + 1)
-        ok = self.valid_many(arm, start + s[:, None] * (end - start), others)
-        bad = np.flatnonzero(~ok)
-        return (True, 1.0) if bad.size == 0 else (False, float(s[bad[0]]))
+        samples = start + s[:, None] * (end - start)
+        # A few samples spread along the edge first: most blocked edges (RRT's extensions,
+        # the simplifier's shortcuts) fail there, before the full check costs anything.
+        coarse = np.unique(np.linspace(0, count, min(count + 1, COARSE_SAMPLES)).round()
+                           ).astype(int)
+        ok = self.valid_many(arm, samples[coarse], others)
+        if ok.all():
+            rest = np.setdiff1d(np.arange(count + 1), coarse)
+            if rest.size == 0:
+                return True, 1.0
+            ok_rest = self.valid_many(arm, samples[rest], others)
+            if ok_rest.all():
+                return True, 1.0
+            upto = int(rest[np.argmin(ok_rest)])
+        else:
+            upto = int(coarse[np.argmin(ok)])
+        # the first blocked sample: every sample up to the one found blocked
+        ok = self.valid_many(arm, samples[:upto + 1], others)
+        return False, float(s[int(np.argmin(ok))])
 
     def valid_pair(self, qa: Joints, qb: Joints,
                    margin_m: float | None = None) -> bool:

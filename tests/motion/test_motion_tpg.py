@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from motion_cases import backend, planned, scheduled, strict_backend
 
 from p2p_core.artifacts import TemporalPlanGraph
 from p2p_core.protocols import PlanScheduler
+from p2p_core.tpg.collisions import _overlap, _pairs_near
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
 from p2p_core.tpg.verify import verify_execution
 from p2p_plugins.sched_tpg import TpgParams, TpgScheduler
@@ -18,6 +22,29 @@ def test_reduction_keeps_only_edges_no_other_implies() -> None:
              Edge(1, 2, 0, 9, "other direction")]
     kept = reduce_edges(edges)
     assert sorted(e.reason for e in kept) == ["a", "b", "other direction"]
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), pairs=st.integers(1, 12), bodies=st.integers(1, 5),
+       margin=st.floats(0.0, 0.05))
+def test_the_broad_phase_agrees_with_every_body_pair(seed: int, pairs: int, bodies: int,
+                                                     margin: float) -> None:
+    rng = np.random.default_rng(seed)
+
+    def boxes(n: int) -> np.ndarray:
+        lo = rng.uniform(0, 1, (n, bodies, 3))
+        return np.concatenate([lo, lo + rng.uniform(0, 0.3, (n, bodies, 3))], axis=-1)
+
+    a, b = boxes(pairs), boxes(pairs)
+    naive = [any(all(a[p, i, k] <= b[p, j, k + 3] + margin and b[p, j, k] <= a[p, i, k + 3]
+                     + margin for k in range(3)) for i in range(bodies) for j in range(bodies))
+             for p in range(pairs)]
+    assert _overlap(a, b, margin).tolist() == naive
+    # broadcast against one box set, as the segment filter asks
+    assert _overlap(a, b[:1], margin).shape == (pairs,)
+    near = _pairs_near(a, b, margin)
+    assert near.shape == (pairs, pairs)
+    assert np.diag(near).tolist() == naive
 
 
 def test_cycle_is_detected() -> None:

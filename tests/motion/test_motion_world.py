@@ -102,3 +102,26 @@ def test_lever_arms_bound_how_far_any_corner_moves(dq: list[float]) -> None:
     points = world.body_points(0, path)
     moved = np.linalg.norm(points - points[0], axis=-1).max()
     assert moved <= np.abs(end - start) @ world.lever_arms(0) + 1e-9
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.lists(st.floats(-1.5, 1.5), min_size=6, max_size=6),
+       st.floats(0.05, 0.3), st.floats(0.05, 0.3))
+def test_a_blocked_straight_move_reports_its_first_blocked_sample(
+        dq: list[float], wall_x: float, wall_y: float) -> None:
+    from p2p_core.motion.timing import displacement_bound, samples_needed
+
+    world = _world()
+    wall = Box("wall", (0.02, 0.02, 0.6), pose(None, [wall_x, wall_y, 0.45]))
+    world.set_scene(_scene(world, boxes=[wall]))
+    start = np.asarray(world.cell.arms[0].home_q, dtype=float)
+    if not world.valid(0, start):
+        return
+    end = start + np.asarray(dq)
+    ok, fraction = world.valid_motion(0, start, end)
+    count = samples_needed(float(displacement_bound(end - start, world.lever_arms(0))),
+                           world.resolution_m)
+    s = np.linspace(0.0, 1.0, count + 1)
+    every = world.valid_many(0, start + s[:, None] * (end - start))
+    assert ok == bool(every.all())
+    assert fraction == (1.0 if ok else float(s[np.argmin(every)]))
