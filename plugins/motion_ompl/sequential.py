@@ -117,6 +117,7 @@ class _Trail:
     names: list[str]
     qs: list[Array]
     contacts: _Contacts
+    skill: str  # the support skill it backs out of
 
 
 class SequentialPlanner:
@@ -235,7 +236,7 @@ class SequentialPlanner:
             self._straight(call, "contact", qs[k - 1], qs[k], names[k - 1], names[k],
                            contacts, event)
         if call.skill in SUPPORTS:
-            self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts)
+            self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts, call.skill)
         else:
             self._clear_exit(call, names[-1], contacts)
 
@@ -282,10 +283,13 @@ class SequentialPlanner:
         q = self._free_pose(call.arm, qs[0], [toward * f for f in (0.25, 0.5, 0.75)])
         return ([q, *qs[1:]], names) if q is not None else (qs, names)
 
-    def _clear_exit(self, call: SkillCall, last: str, contacts: _Contacts) -> None:
+    def _clear_exit(self, call: SkillCall, last: str, contacts: _Contacts,
+                    kind: SegmentKind = "contact", skill: str | None = None) -> None:
         """Likewise out of a skill: where its last waypoint is within the margins, the tool
         first moves straight out, contacts allowed, to a pose that keeps them: up from a
-        skill from above; back along its axis and down from under a brick."""
+        skill from above; back along its axis and down from under a brick. (Also after a
+        support's retreat, ``skill`` naming the support: a brick pressed while it held may
+        now stand within the margins of its approach.)"""
         arm = call.arm
         if call.role == "receive":
             return
@@ -293,15 +297,18 @@ class SequentialPlanner:
         self._scene(arm, _Contacts(tool=contacts.arms, held=contacts.arms))
         if self.world.valid(arm, q):
             return
-        if call.skill in FROM_ABOVE:
+        if (skill or call.skill) in FROM_ABOVE:
             moves = self._lifts()
         else:
+            # back along its axis and down; or, where backing out would fold the arm into
+            # itself, straight down first (the layer under a brick pressed up is empty)
             axis = self.cell.arms[arm].fk_world(q)[:3, 2]
             moves = [-axis * d + np.array([0.0, 0.0, -d / 2]) for d in
                      self.settings.entry_lifts_m]
+            moves += [np.array([0.0, 0.0, -d]) for d in self.settings.entry_lifts_m]
         out = self._free_pose(arm, q, moves)
         if out is not None:
-            self._straight(call, "contact", q, out, last, "clear", contacts, None)
+            self._straight(call, kind, q, out, last, "clear", contacts, None)
 
     def _lifts(self) -> list[Array]:
         return [np.array([0.0, 0.0, d]) for d in self.settings.entry_lifts_m]
@@ -473,6 +480,7 @@ class SequentialPlanner:
         for k in range(1, len(trail.qs)):
             self._straight(call, "retreat", trail.qs[k - 1], trail.qs[k], trail.names[k - 1],
                            trail.names[k], trail.contacts, None)
+        self._clear_exit(call, trail.names[-1], trail.contacts, "retreat", trail.skill)
 
     def _transit(self, call: SkillCall, goal: Array, goal_name: str,
                  arms: frozenset[str], message: str = "") -> None:

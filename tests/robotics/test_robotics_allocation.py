@@ -261,3 +261,29 @@ def test_the_handoff_term_lets_the_next_picker_pick_ahead(cell):
     # the arm that picks the next brick is busy placing or holding this one: it cannot pick
     # while the other arm works, and the two-arm schedule loses that overlap
     assert blocked(10.0) < blocked(0.0)
+
+
+def test_a_hold_the_next_step_needs_too_is_kept_not_taken_again(cell):
+    from p2p_core import registry
+    from p2p_core.sequencing import SearchSettings, sequence_design
+
+    design = _design("apexmr_faucet_pedestal")
+    sequence = sequence_design(design, registry.create("stability", "piqp"), 0,
+                               SearchSettings(small_press=True, support_from_below_min_layer=7))
+    same = [j for j in range(len(sequence.steps) - 1)
+            if sequence.steps[j].support is not None
+            and sequence.steps[j].support == sequence.steps[j + 1].support]
+    assert same, "the faucet's pedestal column is held at one cell for two presses"
+    plan = allocate(design, sequence, cell)
+    assert plan.feasible and plan.checked
+    j = same[0]
+    first, second = plan.steps[j], plan.steps[j + 1]
+    assert first.support_arm == second.support_arm is not None
+    holds = [c for c in plan.skills if c.skill.startswith("support")
+             and c.step in (j, j + 1)]
+    assert [c.step for c in holds] == [j], "one support call for both presses"
+    press = next(c for c in plan.skills if c.step == j + 1 and c.skill == "place_down")
+    assert any(d.before == holds[0].id and d.after == press.id for d in plan.dependencies)
+    released = [c for c in plan.skills if c.skill == "home" and c.arm == first.support_arm
+                and c.step in (j, j + 1)]
+    assert [c.step for c in released] == [j + 1]

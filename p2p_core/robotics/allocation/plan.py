@@ -89,14 +89,32 @@ def build_skills(problem: Problem, place: dict[int, PlaceChoice],
     builder = _Builder(problem)
     steps = []
     previous_check: int | None = None
+    held: int | None = None  # a support skill still holding from the step before
     uses: dict[int, int] = {}
-    for spec in problem.steps:
+    for k, spec in enumerate(problem.steps):
         choice = place[spec.step]
         hold = support.get(spec.step)
-        previous_check = _step_skills(builder, spec, choice, hold, previous_check)
+        after = problem.steps[k + 1] if k + 1 < len(problem.steps) else None
+        keep = after is not None and holds_on(spec, hold, after, support.get(after.step),
+                                              place[after.step])
+        previous_check, held = _step_skills(builder, spec, choice, hold, previous_check, held,
+                                            keep)
         steps.append(_task_step(spec, choice, hold, uses.get(choice.supply, 0)))
         uses[choice.supply] = uses.get(choice.supply, 0) + 1
     return steps, builder.calls, builder.deps
+
+
+def holds_on(spec: StepSpec, hold: SupportChoice | None, after: StepSpec,
+             after_hold: SupportChoice | None, after_place: PlaceChoice) -> bool:
+    """The support arm of ``spec`` stays for ``after``: the same arm holds the same cell from
+    the same side, and it neither picks nor places ``after``'s brick (two supported steps
+    in a row would otherwise release and take up the same hold again)."""
+    if hold is None or after_hold is None or spec.support is None or after.support is None:
+        return False
+    same_cell = (spec.support.kind, spec.support.x, spec.support.y, spec.support.z) == (
+        after.support.kind, after.support.x, after.support.y, after.support.z)
+    return (same_cell and hold.arm == after_hold.arm and hold.side == after_hold.side
+            and hold.arm not in (after_place.arm, after_place.pick_arm))
 
 
 def _task_step(spec: StepSpec, choice: PlaceChoice, hold: SupportChoice | None,
@@ -112,7 +130,10 @@ def _task_step(spec: StepSpec, choice: PlaceChoice, hold: SupportChoice | None,
 
 
 def _step_skills(b: _Builder, spec: StepSpec, c: PlaceChoice, hold: SupportChoice | None,
-                 previous_check: int | None) -> int:
+                 previous_check: int | None, held: int | None, keep: bool
+                 ) -> tuple[int, int | None]:
+    """The step's skills; the detect-anomaly call and the support call that keeps holding
+    for the next step (``keep``), if any. ``held``: the support call already in place."""
     j, picker, placer = spec.step, c.pick_arm, c.arm
     part = spec.pose.part
     b.add(picker, "detect_error", j, supply=c.supply)
@@ -144,8 +165,8 @@ def _step_skills(b: _Builder, spec: StepSpec, c: PlaceChoice, hold: SupportChoic
         b.home(picker, j)
         received = b.add(placer, "detect_pick", j, brick=spec.brick)
         b.depend(give, received, "the brick is released onto the receiving tool")
-    supported: int | None = None
-    if hold is not None:
+    supported: int | None = held
+    if hold is not None and held is None:
         on_top = spec.support is not None and spec.support.kind == "top"
         skill: SkillName = "support_top" if on_top else "support_bottom"
         supported = b.add(hold.arm, skill, j, grasp=hold.side * 7,
@@ -161,11 +182,11 @@ def _step_skills(b: _Builder, spec: StepSpec, c: PlaceChoice, hold: SupportChoic
         b.depend(supported, placed, "the support holds before the press")
     b.add(placer, "detect_place", j, brick=spec.brick)
     check = b.add(placer, "detect_anomaly", j, brick=spec.brick)
-    if hold is not None:
+    if hold is not None and not keep:
         release = b.home(hold.arm, j)
         b.depend(placed, release, "the support holds until the press is done")
     b.home(placer, j)
-    return check
+    return check, supported if keep else None
 
 
 def step_cost_total(steps: list[TaskStep]) -> float:
