@@ -98,6 +98,15 @@ class MotionSegment(_Part):
     message: str = ""
 
 
+class SkillFailure(_Part):
+    """A skill motion planning failed on (the probe goes on past it, as if it had worked)."""
+
+    step: int
+    skill: int = Field(description="SkillCall id of the task plan")
+    status: MotionStatus
+    message: str
+
+
 class MotionPlan(Artifact):
     kind: Literal["MotionPlan"] = "MotionPlan"
     found: bool
@@ -106,6 +115,8 @@ class MotionPlan(Artifact):
     failed_step: int | None = None
     failed_skill: int | None = None
     failed_status: MotionStatus | None = None
+    failures: tuple[SkillFailure, ...] = Field(
+        default=(), description="every skill a probe found failing, the first as failure")
     planner: str = ""
     seed: int = 0
     time_s: float = Field(default=0.0, ge=0)

@@ -33,6 +33,7 @@ from p2p_core.artifacts.motion import (
     Pose,
     SceneEvent,
     SegmentKind,
+    SkillFailure,
     Trajectory,
 )
 from p2p_core.artifacts.taskplan import SkillCall, TaskPlan
@@ -143,6 +144,7 @@ class SequentialPlanner:
         self.began = time.perf_counter()
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
+        self.fired: set[int] = set()  # skills whose scene event has happened
 
     # -- set-up -------------------------------------------------------------------------------
 
@@ -167,21 +169,54 @@ class SequentialPlanner:
     # -- the plan -----------------------------------------------------------------------------
 
     def run(self) -> MotionPlan:
-        current: SkillCall | None = None
-        try:
-            for call in sorted(self.plan.skills, key=lambda c: c.id):
-                current = call
+        """The plan, or the first failure; a probe goes on past each failing skill as if
+        it had worked, and reports every one (``MotionPlan.failures``)."""
+        failures: list[SkillFailure] = []
+        for call in sorted(self.plan.skills, key=lambda c: c.id):
+            try:
                 self._check_time()
                 self._skill(call)
-        except PlanFailure as failure:
-            assert current is not None
-            arm = self.plan.arms[current.arm]
-            message = (f"step {current.step}, skill {current.id} ({current.skill}"
-                       f"{'/' + current.role if current.role else ''}, arm {arm}): "
-                       f"{failure.status}: {failure.reason}")
-            return self._result(False, failure=message, failed_step=current.step,
-                                failed_skill=current.id, failed_status=failure.status)
-        return self._result(True)
+            except PlanFailure as failure:
+                failures.append(self._failure(call, failure))
+                if not self.settings.probe or failure.status == "timeout" or not \
+                        self._as_if_done(call):
+                    break
+        if not failures:
+            return self._result(True)
+        first = failures[0]
+        return self._result(False, failure=first.message, failed_step=first.step,
+                            failed_skill=first.skill, failed_status=first.status,
+                            failures=tuple(failures))
+
+    def _failure(self, call: SkillCall, failure: PlanFailure) -> SkillFailure:
+        arm = self.plan.arms[call.arm]
+        message = (f"step {call.step}, skill {call.id} ({call.skill}"
+                   f"{'/' + call.role if call.role else ''}, arm {arm}): "
+                   f"{failure.status}: {failure.reason}")
+        return SkillFailure(step=call.step, skill=call.id, status=failure.status,
+                            message=message)
+
+    def _as_if_done(self, call: SkillCall) -> bool:
+        """Leave the arm and the scene as the failed skill would have (its last waypoint,
+        its scene event, its hold), so the probe can judge the skills after it; False
+        where even that is unknown (no joints for its waypoints)."""
+        if not call.waypoints:
+            return True
+        try:
+            qs = self._waypoint_joints(call)
+        except PlanFailure:
+            return False
+        contacts = self._contacts(call, qs)
+        names = [w.name for w in call.waypoints]
+        self.trails[call.arm] = None
+        if contacts.event is not None and call.id not in self.fired:
+            at = names.index(contacts.event_at) if contacts.event_at in names else -1
+            contacts.event(call.arm, qs[at])
+            self.fired.add(call.id)
+        self.q[call.arm] = qs[-1]
+        if call.skill in SUPPORTS:
+            self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts, call.skill)
+        return True
 
     def _result(self, found: bool, **failure: Any) -> MotionPlan:
         world = self.world
@@ -582,11 +617,14 @@ class SequentialPlanner:
             self.q[arm] = goal
             if event is not None:
                 event(arm, goal)
+                self.fired.add(call.id)
             return
         timed = time_straight(start, goal, self.contact_limits[arm],
                               self.settings.sample_spacing_m)
         self.q[arm] = goal
         events = tuple(event(arm, goal)) if event is not None else ()
+        if event is not None:
+            self.fired.add(call.id)
         self._add(call, kind, "straight", self._from_timed(arm, timed), timed.duration,
                   contacts, events, 1, timed.timing, time.perf_counter() - began,
                   start_name, goal_name)

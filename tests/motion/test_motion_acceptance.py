@@ -35,3 +35,19 @@ def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) ->
     report = verify_execution(plan, motion, tpg, world, dt_s=0.01)
     assert report.ok, report.summary()
     assert tpg.makespan_tpg_s < motion.sequential_makespan_s
+
+
+def test_the_probe_reports_every_failing_skill_of_a_plan() -> None:
+    from p2p_plugins.motion_ompl import RRTConnectPlanner
+
+    design = load_design(structure_path("apexmr_faucet_pedestal")).design
+    stages = Stages(planning_config(P2PConfig(), None))
+    plan = stages.allocate(design, stages.sequence(design))
+    world = stages.plugin("robot").world(design)
+    motion = RRTConnectPlanner().plan(design, plan, world, 0)
+    assert not motion.found and len(motion.failures) >= 2
+    first = motion.failures[0]
+    assert (first.step, first.skill, first.message) == (motion.failed_step, motion.failed_skill,
+                                                        motion.failure)
+    assert len({f.skill for f in motion.failures}) == len(motion.failures)
+    assert not motion.segments  # the probe plans no motion

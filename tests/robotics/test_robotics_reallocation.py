@@ -93,3 +93,39 @@ def test_the_loop_stops_when_the_allocator_repeats_a_choice_or_runs_out(faucet) 
 
     never = move_or_reallocate(plan, move, lambda avoid: pytest.fail("no rounds"), rounds=0)
     assert never.reallocations == 0
+
+
+def test_every_failure_a_probe_found_is_left_out_at_once(faucet) -> None:  # type: ignore[no-untyped-def]
+    from p2p_core.artifacts.motion import SkillFailure
+
+    _, _, plan = faucet
+    supports = [c for c in plan.skills if c.skill.startswith("support")][:2]
+    assert len(supports) == 2
+    failures = tuple(SkillFailure(step=c.step, skill=c.id, status="invalid_goal",
+                                  message=f"step {c.step}: blocked") for c in supports)
+    failed = MotionPlan(found=False, failed_step=supports[0].step, failed_skill=supports[0].id,
+                        failed_status="invalid_goal", failure=failures[0].message,
+                        failures=failures)
+    asked: list[tuple[AvoidedChoice, ...]] = []
+
+    def reallocate(avoid: tuple[AvoidedChoice, ...]) -> TaskPlan:
+        asked.append(avoid)
+        return plan.model_copy(update={"avoided": avoid})
+
+    done = move_or_reallocate(plan, lambda p: failed if not p.avoided else MotionPlan(
+        found=True), reallocate, rounds=4)
+    assert done.motion.found and done.reallocations == 1
+    assert [a.step for a in asked[0]] == [c.step for c in supports]
+
+    # when leaving all out leaves no plan, only the first failure's choice is left out
+    asked.clear()
+
+    def strict(avoid: tuple[AvoidedChoice, ...]) -> TaskPlan:
+        asked.append(avoid)
+        if len(avoid) > 1:
+            return plan.model_copy(update={"feasible": False, "reason": "no way left"})
+        return plan.model_copy(update={"avoided": avoid})
+
+    done = move_or_reallocate(plan, lambda p: failed if not p.avoided else MotionPlan(
+        found=True), strict, rounds=4)
+    assert done.motion.found and [len(a) for a in asked] == [2, 1]

@@ -23,18 +23,39 @@ from p2p_core.robotics.allocation.problem import Problem
 
 def avoided_choice(plan: TaskPlan, motion: MotionPlan,
                    already: tuple[AvoidedChoice, ...] = ()) -> AvoidedChoice | None:
-    """The allocation choice behind the skill ``motion`` failed on; None when there is
-    none (no failure, or a move no allocation choice decides, such as going home), or when
-    it was avoided before (``already`` or ``plan.avoided``: the allocator ignored it)."""
+    """The allocation choice behind the skill ``motion`` failed on first; None when there
+    is none (no failure, or a move no allocation choice decides, such as going home), or
+    when it was avoided before (``already`` or ``plan.avoided``: the allocator ignored it)."""
     if motion.found or motion.failed_skill is None:
         return None
-    call = next((c for c in plan.skills if c.id == motion.failed_skill), None)
+    return _avoidable(plan, motion.failed_skill, motion.failure, (*already, *plan.avoided))
+
+
+def avoided_choices(plan: TaskPlan, motion: MotionPlan,
+                    already: tuple[AvoidedChoice, ...] = ()) -> list[AvoidedChoice]:
+    """The choices behind every failing skill a probe found (``MotionPlan.failures``), the
+    first failure's first; each once, none avoided before."""
+    first = avoided_choice(plan, motion, already)
+    if first is None:
+        return []
+    found = [first]
+    for failure in motion.failures:
+        choice = _avoidable(plan, failure.skill, failure.message,
+                            (*already, *plan.avoided, *found))
+        if choice is not None:
+            found.append(choice)
+    return found
+
+
+def _avoidable(plan: TaskPlan, skill: int, reason: str, before: tuple[AvoidedChoice, ...]
+               ) -> AvoidedChoice | None:
+    call = next((c for c in plan.skills if c.id == skill), None)
     if call is None:
         return None
     choice = _choice_of(call, plan)
-    if choice is None or choice in {_unreasoned(a) for a in (*already, *plan.avoided)}:
+    if choice is None or choice in {_unreasoned(a) for a in before}:
         return None
-    return choice.model_copy(update={"reason": motion.failure})
+    return choice.model_copy(update={"reason": reason})
 
 
 def _unreasoned(choice: AvoidedChoice) -> AvoidedChoice:
@@ -92,19 +113,25 @@ def move_or_reallocate(
     reallocate: Callable[[tuple[AvoidedChoice, ...]], TaskPlan],
     rounds: int,
 ) -> Replanned:
-    """Plan motions for ``plan``; while they fail on an allocation choice, re-allocate
-    without it (at most ``rounds`` times). A re-allocation that is infeasible ends the loop
-    with the last motion failure, which then says so."""
+    """Plan motions for ``plan``; while they fail on allocation choices, re-allocate
+    without them (at most ``rounds`` times): without every choice a probe found failing at
+    once, or, where that leaves no plan, without the first. A re-allocation that is
+    infeasible ends the loop with the last motion failure, which then says so."""
     motion = move(plan)
     done = 0
     avoid = plan.avoided
     while done < rounds:
-        choice = avoided_choice(plan, motion, avoid)
-        if choice is None:
+        choices = avoided_choices(plan, motion, avoid)
+        if not choices:
             break
-        avoid = (*avoid, choice)
-        again = reallocate(avoid)
+        again = reallocate((*avoid, *choices))
         done += 1
+        if not again.feasible and len(choices) > 1:
+            # some later failures may have followed from the first: leave out only that one
+            choices = choices[:1]
+            again = reallocate((*avoid, *choices))
+            done += 1
+        avoid = (*avoid, *choices)
         if not again.feasible:
             note = f"; re-allocated without that choice: {again.reason}"
             motion = motion.model_copy(update={"failure": motion.failure + note})
