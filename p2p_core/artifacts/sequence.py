@@ -32,12 +32,14 @@ class Support(_Part):
 
 
 class PressFootprint(_Part):
-    """A press footprint on the pressed face: ``h`` x ``w`` studs from cell ``(x, y)``."""
+    """A press footprint on the pressed face: ``h`` x ``w`` studs from cell ``(x, y)``;
+    for a place-up option, the support from the top over that cell's stack."""
 
     x: int
     y: int
     h: int = Field(ge=1)
     w: int = Field(ge=1)
+    support: Support | None = None
 
 
 class AssemblyStep(_Part):
@@ -57,8 +59,10 @@ class AssemblyStep(_Part):
     )
     press_options: tuple[PressFootprint, ...] = Field(
         default=(),
-        description="other footprints on the same face that the same proof covers (each over "
-        "solid columns, no support): the arm may press at any of them instead",
+        description="other footprints on the same face that the same proof covers: for an "
+        "unsupported place-down over solid columns or checked in the force model; for a "
+        "place-up each cell held from the top over its own stack (with that support): the "
+        "arm may press at any of them instead",
     )
 
 

@@ -80,6 +80,9 @@ class TaskStep(_Part):
     grasp: int = Field(description="side * 7 + offset, in the part's own frame")
     pick_grasp: int | None = None
     support_grasp: int | None = None
+    press_option: int | None = Field(default=None, description="for a place-up, the index of "
+                                     "the sequence step's press option it is pressed at and "
+                                     "held for (None: the step's own press and support)")
     supply: int = Field(description="the supply slot picked from (id in TaskPlan.supply)")
     supply_use: int = Field(default=0, ge=0, description="earlier steps that picked the same "
                             "slot (a station, restocked in between); 0 for a single brick")

@@ -57,7 +57,10 @@ def step_of(move: Move, design: BrickDesign) -> AssemblyStep:
         support=support_of(move.support, design) if move.support is not None else None,
         margin=move.margin,
         proof="columns" if move.proof == "columns" else "lp",
-        press_options=tuple(PressFootprint(x=p.x, y=p.y, h=p.h, w=p.w) for p in move.options),
+        press_options=tuple(
+            PressFootprint(x=p.x, y=p.y, h=p.h, w=p.w,
+                           support=None if hold is None else support_of(hold, design))
+            for p, hold in move.options),
     )
 
 

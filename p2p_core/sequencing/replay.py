@@ -126,6 +126,10 @@ class _Replay:
         self._tool_room(number, step, brick, cells)
         if step.support is not None:
             self._support_room(number, step, brick, step.support, cells)
+        for option in step.press_options if step.skill == "place_up" else ():
+            if option.support is not None:
+                self._held_up(number, step, brick, (option.x, option.y), option.support, cells)
+                self._support_room(number, step, brick, option.support, cells)
         if number % self.every and number != self.last_step:
             return
         self._stands(number, step.brick, placed, StabilityRequest(), "the structure stands")
@@ -133,6 +137,11 @@ class _Replay:
         if step.skill != "place_down":
             self._stands(number, step.brick, placed, StabilityRequest(supports=supports),
                          "the press is survived")
+            for option in step.press_options:
+                if option.support is not None:
+                    self._stands(number, step.brick, placed,
+                                 StabilityRequest(supports=(_pillar(option.support),)),
+                                 f"the press option at ({option.x},{option.y}) is survived")
             return
         for x, y, h, w in _press_footprints(step):
             load = VirtualLoad(x=x, y=y, z=brick.z + 1, mass_kg=self.mass, h=h, w=w)
@@ -149,9 +158,13 @@ class _Replay:
             press = [(i, j) for i in range(x, x + h) for j in range(y, y + w)]
             if not set(press) <= footprint:
                 self.fail(number, me, "press", f"press footprint {press} is not on the brick")
-        if step.press_options and (step.skill != "place_down" or step.support is not None):
-            self.fail(number, me, "press", "press options are only for place-down with no "
-                      "support")
+        if step.skill == "place_down" and step.press_options and (
+                step.support is not None or any(o.support for o in step.press_options)):
+            self.fail(number, me, "press", "press options of a place-down are only for one "
+                      "with no support")
+        if step.skill == "place_up" and any(o.support is None or o.h * o.w != 1
+                                            for o in step.press_options):
+            self.fail(number, me, "press", "a place-up option is one cell held from the top")
         self._tool_side(number, step, brick, cells)
         if step.skill == "place_down":
             if step.press_side != "top":
@@ -169,15 +182,24 @@ class _Replay:
                     if (i, j) in footprint and brick.z - self.clearance <= z < brick.z}
         if blockers:
             self.fail(number, me, "tool room", f"bricks {sorted(blockers)} are right below it")
-        support = step.support
-        if support is None or support.kind != "top":
+        if step.support is None:
             self.fail(number, me, "support", "place-up needs a support from the top")
             return
-        column_ok = (support.x, support.y) in press and support.z > brick.z and all(
+        self._held_up(number, step, brick, (step.press_x, step.press_y), step.support, cells)
+
+    def _held_up(self, number: int, step: AssemblyStep, brick: Brick, press: tuple[int, int],
+                 support: Support, cells: dict[Cell, int]) -> None:
+        """A place-up press cell held from the top over an unbroken stack above it."""
+        me = step.brick
+        if support.kind != "top":
+            self.fail(number, me, "support", "place-up needs a support from the top")
+            return
+        column_ok = (support.x, support.y) == press and support.z > brick.z and all(
             (support.x, support.y, z) in cells for z in range(brick.z + 1, support.z + 1))
         if not column_ok:
             self.fail(number, me, "support",
-                      "the top support is not on an unbroken stack above the press cell")
+                      f"the top support at {press} is not on an unbroken stack above the "
+                      "press cell")
 
     def _tool_side(self, number: int, step: AssemblyStep, brick: Brick,
                    cells: dict[Cell, int]) -> None:

@@ -85,8 +85,9 @@ class Move:
     support: SupportPillar | None
     margin: float
     proof: str
-    # other footprints the same proof covers (the allocation may press at any of them)
-    options: tuple[Press, ...] = ()
+    # other footprints the same proof covers (the allocation may press at any of them),
+    # each with its own support (a place-up option is held over its own stack)
+    options: tuple[tuple[Press, SupportPillar | None], ...] = ()
 
 
 @dataclass
@@ -260,7 +261,8 @@ class DisassemblySearch:
                 continue
             cand = _Candidate(move.brick, 0, Skills(down=True, up=False),
                               state & ~(1 << move.brick), self._geometry_of(move.brick))
-            served = {side for p in (move.press, *move.options) for side in self._sides(p, cand)}
+            served = {side for p in (move.press, *(o for o, _ in move.options))
+                      for side in self._sides(p, cand)}
             first: dict[str, Press] = {}
             for press, _ in self._windows(cand, state):  # nearest the middle first
                 for side in self._sides(press, cand):
@@ -273,7 +275,8 @@ class DisassemblySearch:
         self.stats.options_time_s = time.perf_counter() - began
         self.stats.options_evaluations = self.evaluator.evaluations - before
         return [replace(move, options=(*move.options, *(
-            press for press, key in row if (o := self.evaluator.known(key)) and o.stable)))
+            (press, None) for press, key in row
+            if (o := self.evaluator.known(key)) and o.stable)))
             for move, row in zip(moves, asked, strict=True)]
 
     @staticmethod
@@ -430,7 +433,7 @@ class DisassemblySearch:
             open_ones = [(k, top) for k, (kind, top) in zip(positions, kinds, strict=True)
                          if kind != "solid"]
             if not open_ones and not with_support:
-                options = tuple(p for p, ks in windows if p != press and all(
+                options = tuple((p, None) for p, ks in windows if p != press and all(
                     column_kind(rel, cand.brick, k, state)[0] == "solid" for k in ks))
                 return Move(cand.brick, "place_down", press, None, margin, "columns", options)
             if with_support and len(open_ones) == 1:
@@ -452,20 +455,22 @@ class DisassemblySearch:
                        key=lambda k: ((geometry.cells[k][0] + 0.5 - cx) ** 2
                                       + (geometry.cells[k][1] + 0.5 - cy) ** 2, k))
         state = cand.child | 1 << cand.brick
-        for k in order:
-            pillar = top_support_over(self.rel, cand.brick, k, state)
-            if pillar is None:
-                continue
+        held = [(k, pillar) for k in order
+                if (pillar := top_support_over(self.rel, cand.brick, k, state)) is not None]
+        if self.settings.column_argument and held:
+            # every held stack is proof alike: the others are options, each with its hold
+            (first, pillar), *rest = [(Press(*geometry.cells[k], 1, 1, "bottom"), p)
+                                      for k, p in held]
+            return Move(cand.brick, "place_up", first, pillar, margin, "columns", tuple(rest))
+        for k, pillar in held:
             i, j = geometry.cells[k]
             press = Press(i, j, 1, 1, "bottom")
-            if self.settings.column_argument:
-                return Move(cand.brick, "place_up", press, pillar, margin, "columns")
             region = touching(self.rel, state, 1 << cand.brick)
             key = (region, StabilityRequest(supports=(pillar,)))
             self.evaluator.evaluate([key])
-            held = self.evaluator.known(key)
-            if held is not None and held.stable:
-                return Move(cand.brick, "place_up", press, pillar, held.margin, "lp")
+            outcome = self.evaluator.known(key)
+            if outcome is not None and outcome.stable:
+                return Move(cand.brick, "place_up", press, pillar, outcome.margin, "lp")
         return None
 
     def _free_lp_move(self, cand: _Candidate) -> Move | None:

@@ -129,3 +129,31 @@ def test_every_failure_a_probe_found_is_left_out_at_once(faucet) -> None:  # typ
     done = move_or_reallocate(plan, lambda p: failed if not p.avoided else MotionPlan(
         found=True), strict, rounds=4)
     assert done.motion.found and [len(a) for a in asked] == [2, 1]
+
+
+def test_a_place_up_is_held_over_another_stack_when_its_own_cannot_be_done(cell) -> None:  # type: ignore[no-untyped-def]
+    from p2p_core import registry
+    from p2p_core.robotics.allocation.problem import design_offset, make_steps
+    from p2p_core.sequencing import SearchSettings, sequence_design
+
+    design = load_design(structure_path("apexmr_faucet_pedestal")).design
+    sequence = sequence_design(design, registry.create("stability", "piqp"), 0,
+                               SearchSettings(small_press=True, support_from_below_min_layer=7))
+    number, up = next((k, s) for k, s in enumerate(sequence.steps) if s.skill == "place_up")
+    assert up.press_options, "the faucet's spout is held from the top over several stacks"
+    plan = allocate(design, sequence, cell)
+    assert plan.feasible and plan.steps[number].press_option is None  # its own press first
+
+    spec = make_steps(design, sequence, design_offset(design, cell), True, {number})[0]
+    own = {g.id for g in spec.variants[0][0]}
+    assert any({g.id for g in v} - own for v, _ in spec.variants[1:])
+    blocked = tuple(AvoidedChoice(step=number, arm=arm, kind="place", grasp=g, reason="blocked")
+                    for arm in (0, 1) for g in sorted(own))
+    again = allocate(design, sequence, cell, AllocationOptions(avoid=blocked))
+    assert again.feasible, again.reason
+    option = again.steps[number].press_option
+    assert option is not None
+    held = up.press_options[option].support
+    assert held is not None
+    # the support call holds the option's stack, and the independent check agreed
+    assert again.checked and check_plan(again, design, sequence, cell) == []

@@ -90,3 +90,30 @@ def test_the_allocation_grasps_along_every_side_an_option_serves() -> None:
     assert len({g.side for g in single}) == 1
     press = {(top.press_x + 10, top.press_y + 10), (top.press_x + 10, top.press_y + 11)}
     assert all(grasp_window(pose, g) == press for g in single)
+
+
+# a 4x2 on a 2x2 pillar; a 2x2 hangs under its free half: every cell of it is held from the top
+HANGING = BrickDesign(bricks=(Brick(h=2, w=2, x=0, y=0, z=0), Brick(h=2, w=2, x=0, y=0, z=1),
+                              Brick(h=4, w=2, x=0, y=0, z=2), Brick(h=2, w=2, x=2, y=0, z=1)))
+
+
+def test_a_place_up_may_be_held_over_any_of_its_stacks() -> None:
+    sequence = sequence_design(HANGING, FakeLeverStability(), seed=0)
+    assert sequence.found, sequence.reason
+    up = next(s for s in sequence.steps if s.brick == 3)
+    assert up.skill == "place_up" and up.support is not None and up.support.kind == "top"
+    cells = {(up.press_x, up.press_y), *((o.x, o.y) for o in up.press_options)}
+    assert cells == {(2, 0), (3, 0), (2, 1), (3, 1)}
+    for option in up.press_options:
+        assert option.support is not None and option.support.kind == "top"
+        assert (option.support.x, option.support.y) == (option.x, option.y)
+    assert replay_sequence(HANGING, sequence, FakeLeverStability()).ok
+
+    wrong = up.press_options[0].model_copy(update={"support": up.support})
+    bad_step = up.model_copy(update={"press_options": (wrong, *up.press_options[1:])})
+    bad = sequence.model_copy(update={"steps": tuple(
+        bad_step if s.brick == 3 else s for s in sequence.steps)})
+    report = replay_sequence(HANGING, bad, FakeLeverStability())
+    assert not report.ok
+    assert f"the top support at ({wrong.x}, {wrong.y}) is not on an unbroken stack" in \
+        report.summary()

@@ -41,6 +41,7 @@ from p2p_core.robotics.allocation.siting import (
     screen_nearest,
 )
 from p2p_core.robotics.allocation.tables import ChainTable
+from p2p_core.robotics.allocation.variants import choose_variants
 from p2p_core.robotics.cell import SupplyMode, Workcell
 
 __all__ = ["AllocationOptions", "Violation", "allocate", "check_plan", "file_order_sequence"]
@@ -125,7 +126,8 @@ def allocate(design: BrickDesign, sequence: AssemblySequence, cell: Workcell,
     if supply_problem:
         return infeasible(supply_problem, supply=supply, ik_time_s=ik_time, placement=placement)
 
-    place = place_choices(problem, options.penalties, options.prune_grasps, options.avoid)
+    place = choose_variants(problem, place_choices(
+        problem, options.penalties, options.prune_grasps, options.avoid), options.avoid)
     support = support_choices(problem, options.prune_grasps, options.avoid)
     # avoided choices come from a feasible allocation: a step they empty is empty for them
     issues = (avoided_issues(problem, place, support, options.avoid) if options.avoid

@@ -156,8 +156,11 @@ def _expected(plan: TaskPlan, design: BrickDesign, sequence: AssemblySequence, g
                                          pick_grasp, step.grasp)
     if skill in ("place_down", "place_up"):
         return geometry.on_brick(skill, target, Grasp.from_id(step.grasp))
-    if skill in ("support_top", "support_bottom") and seq_step.support is not None:
-        s = seq_step.support
+    held = seq_step.support if step.press_option is None else (
+        seq_step.press_options[step.press_option].support
+        if 0 <= step.press_option < len(seq_step.press_options) else None)
+    if skill in ("support_top", "support_bottom") and held is not None:
+        s = held
         cell_xyz = (s.x + offset[0], s.y + offset[1], s.z)
         return geometry.on_cell(skill, cell_xyz, (call.grasp or 0) // 7)
     return None

@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 
 from p2p_core.artifacts.taskplan import AvoidedChoice
-from p2p_core.robotics.allocation.problem import CostArrays, Problem, StepSpec
+from p2p_core.robotics.allocation.problem import CostArrays, Geometry, Problem, StepSpec
 from p2p_core.robotics.placement import N_SIDES
 
 Transfer = Literal["none", "handover", "relay"]
@@ -160,7 +160,14 @@ def _step_table(problem: Problem, arrays: CostArrays, penalties: Penalties, spec
     step and placing arm; transfer codes 0 none, 1 handover, 2 relay."""
     t, g = len(supply), len(grasps)
     if spec.skill == "place_up":
-        cost = handover.cost[:, None] + place[None, :] + penalties.handover
+        # the receiving tool must hold the brick where the place grasp needs it: the exact
+        # receiving chain replaces the nominal one priced in the giver's cost
+        nominal = np.array([arrays.receive[arm].get(int(k), np.inf) if k >= 0 else np.inf
+                            for k in handover.giver])
+        exact = _exact_receives(problem, arm, spec.pose.part, handover, grasps)
+        given = np.full(t, np.inf)
+        np.subtract(handover.cost, nominal, out=given, where=np.isfinite(handover.cost))
+        cost = given[:, None] + exact + place[None, :] + penalties.handover
         giver = np.broadcast_to(handover.giver[:, None], (t, g))
         pick_grasp = np.broadcast_to(handover.grasp[:, None], (t, g))
         return cost, np.ones(t, dtype=int), giver, pick_grasp
@@ -179,6 +186,31 @@ def _step_table(problem: Problem, arrays: CostArrays, penalties: Penalties, spec
         giver[use] = relay.giver[use][:, None]
         pick_grasp[use] = relay.grasp[use][:, None]
     return cost, transfer, giver, pick_grasp
+
+
+def _exact_receives(problem: Problem, arm: int, part: tuple[int, int], givers: _Givers,
+                    grasps: np.ndarray) -> np.ndarray:
+    """``(T, G)``: the cost of ``arm`` receiving each supply row's brick from its giver
+    (with the giver's pick grasp) where each place grasp needs it (inf where it cannot);
+    the chains are solved in one batch (:meth:`Geometry.handover_receive`)."""
+    table = problem.table
+    geometry: Geometry | None = None
+    keys = [[("receive", int(giver), part, int(pick), int(grasp)) for grasp in grasps]
+            if giver >= 0 and np.isfinite(cost) else []
+            for giver, pick, cost in zip(givers.giver, givers.grasp, givers.cost, strict=True)]
+    missing = {key for row in keys for key in row if not table.has(arm, key)}
+    for key in missing:
+        geometry = geometry or Geometry(problem.cell)
+        _, giver, _, pick, grasp = key
+        table.request(arm, key, geometry.handover_receive(int(giver), arm, part, int(pick),
+                                                          int(grasp)))
+    if missing:
+        table.solve()
+    out = np.full((len(keys), len(grasps)), np.inf)
+    for r, row in enumerate(keys):
+        for c, key in enumerate(row):
+            out[r, c] = table.cost(arm, key)
+    return out
 
 
 _TRANSFERS: tuple[Transfer, ...] = ("none", "handover", "relay")

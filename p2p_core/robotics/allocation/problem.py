@@ -55,6 +55,11 @@ class StepSpec:
     support: Support | None
     grasps: tuple[Grasp, ...]
     note: str = ""
+    # a place-up's other held cells (the sequence's press options): (grasps, support) each;
+    # ``grasps`` then holds every variant's grasps until one variant is chosen (``option``:
+    # the index of the press option chosen, None for the sequence's press)
+    variants: tuple[tuple[tuple[Grasp, ...], Support], ...] = ()
+    option: int | None = None
 
     @property
     def support_cell(self) -> tuple[int, int, int] | None:
@@ -287,12 +292,26 @@ def make_steps(design: BrickDesign, sequence: AssemblySequence, offset: tuple[in
         brick = design.bricks[step.brick]
         pose = BrickPose.of(brick, offset)
         grasps, note = press_grasps(step, pose, offset, match_press and not file_order)
-        support = step.support
-        if support is not None:
-            support = support.model_copy(update={"x": support.x + offset[0],
-                                                 "y": support.y + offset[1]})
-        steps.append(StepSpec(number, step.brick, pose, step.skill, support, grasps, note))
+        support = _on_plate(step.support, offset)
+        variants: tuple[tuple[tuple[Grasp, ...], Support], ...] = ()
+        if step.skill == "place_up" and support is not None and step.press_options:
+            variants = ((grasps, support), *(
+                (press_grasps(step.model_copy(update={"press_x": o.x, "press_y": o.y,
+                                                      "press_options": ()}),
+                              pose, offset, match_press)[0],
+                 o.support.model_copy(update={"x": o.support.x + offset[0],
+                                              "y": o.support.y + offset[1]}))
+                for o in step.press_options if o.support is not None))
+            grasps = tuple(dict.fromkeys(g for v, _ in variants for g in v))
+        steps.append(StepSpec(number, step.brick, pose, step.skill, support, grasps, note,
+                              variants))
     return steps
+
+
+def _on_plate(support: Support | None, offset: tuple[int, int]) -> Support | None:
+    if support is None:
+        return None
+    return support.model_copy(update={"x": support.x + offset[0], "y": support.y + offset[1]})
 
 
 def _request_many(table: ChainTable, arm: int, keys: list[tuple[object, ...]],
@@ -317,13 +336,16 @@ def request_steps(table: ChainTable, geometry: Geometry, steps: list[StepSpec],
             for key, chain in zip(keys, chains, strict=True):
                 table.request(arm, key, chain)
     for spec in steps:
-        if spec.support is None or spec.support_cell is None:
-            continue
-        skill = "support_top" if spec.support.kind == "top" else "support_bottom"
-        for side in range(N_SIDES):
-            chain = geometry.on_cell(skill, spec.support_cell, side)
-            for arm in range(len(geometry.cell.arms)):
-                table.request(arm, (*prefix, "support", spec.step, side), chain)
+        holds = [spec.support] + [support for _, support in spec.variants[1:]]
+        for variant, support in enumerate(holds):
+            if support is None:
+                continue
+            skill = "support_top" if support.kind == "top" else "support_bottom"
+            for side in range(N_SIDES):
+                chain = geometry.on_cell(skill, (support.x, support.y, support.z), side)
+                suffix = (variant,) if variant else ()
+                for arm in range(len(geometry.cell.arms)):
+                    table.request(arm, (*prefix, "support", spec.step, side, *suffix), chain)
 
 
 def request_targets(problem: Problem, geometry: Geometry) -> None:
