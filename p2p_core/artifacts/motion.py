@@ -29,7 +29,7 @@ MotionStatus = Literal[
     "dwell",
 ]
 SegmentKind = Literal["transit", "contact", "retreat", "dwell"]
-EventKind = Literal["attach", "detach", "handover"]
+EventKind = Literal["attach", "detach", "handover", "restock"]
 
 
 class _Part(BaseModel):
@@ -55,8 +55,9 @@ class SceneEvent(_Part):
     ``attach``: box ``object`` leaves the scene and moves with the arm's tool from now on,
     renamed ``key`` (a supply brick becomes the design brick it is used for). ``detach``: the
     held box stays where it is, as ``key``. ``handover``: the held box moves to ``to_arm``'s
-    tool. ``tool_from_object`` is the box pose in the (new) holder's tool frame,
-    ``world_pose`` the box pose in the world at that instant.
+    tool. ``restock``: an operator puts a fresh brick ``key`` (``size_m``) back in a station's
+    slot once the arm that picked there has left it. ``tool_from_object`` is the box pose in
+    the (new) holder's tool frame, ``world_pose`` the box pose in the world at that instant.
     """
 
     kind: EventKind
@@ -66,6 +67,8 @@ class SceneEvent(_Part):
     to_arm: int | None = None
     tool_from_object: Pose | None = None
     world_pose: Pose
+    size_m: tuple[float, float, float] | None = Field(default=None,
+                                                       description="the box of a restock")
 
 
 class Trajectory(_Part):

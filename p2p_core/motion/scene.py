@@ -130,6 +130,13 @@ class SceneTracker:
                           tool_from_object=matrix_to_pose(held.tool_from_box),
                           world_pose=matrix_to_pose(box.pose))
 
+    def restock(self, arm: int, box: Box) -> SceneEvent:
+        """A fresh brick in a station's slot (``arm`` picked there and has left)."""
+        self.boxes[box.key] = box
+        return SceneEvent(kind="restock", object=box.key, key=box.key, arm=arm,
+                          world_pose=matrix_to_pose(box.pose),
+                          size_m=tuple(float(v) for v in box.size))
+
     def detach(self, arm: int, tool: Array) -> SceneEvent:
         held = self._holding(arm)
         world = held.world_pose(tool)
@@ -158,6 +165,9 @@ class SceneTracker:
             held = self._holding(event.arm)
             self.boxes[event.key] = Box(event.key, held.size, pose_to_matrix(event.world_pose))
             self.held[event.arm] = None
+        elif event.kind == "restock":
+            assert event.size_m is not None
+            self.boxes[event.key] = Box(event.key, event.size_m, pose_to_matrix(event.world_pose))
         else:
             held = self._holding(event.arm)
             assert event.to_arm is not None and event.tool_from_object is not None

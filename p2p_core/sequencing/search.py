@@ -46,6 +46,8 @@ from p2p_core.sequencing.relations import Relations, ToolSide, bits, build_relat
 from p2p_core.sequencing.static import StaticJudge
 from p2p_core.sequencing.substructure import touching
 
+OPTION_BATCH = 16  # press options checked per force-model batch (see press_options)
+
 
 @dataclass(frozen=True)
 class SearchSettings:
@@ -271,7 +273,12 @@ class DisassemblySearch:
             asked[-1] = [(press, self._press_key(cand, state, press, None))
                          for press in dict.fromkeys(first.values())]
         before = self.evaluator.evaluations
-        self.evaluator.evaluate(key for row in asked for _, key in row)
+        # within the search's time budget, in batches: options are a bonus, never a wait
+        keys = [key for row in asked for _, key in row]
+        for start in range(0, len(keys), OPTION_BATCH):
+            if time.perf_counter() > self._deadline:
+                break
+            self.evaluator.evaluate(keys[start:start + OPTION_BATCH])
         self.stats.options_time_s = time.perf_counter() - began
         self.stats.options_evaluations = self.evaluator.evaluations - before
         return [replace(move, options=(*move.options, *(

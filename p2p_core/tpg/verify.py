@@ -222,6 +222,9 @@ def _apply(run: _Run, timeline: _Timeline, boxes: dict[str, Box], held: list[Hel
             assert current is not None, f"arm {arm} releases nothing"
             boxes[event.key] = Box(event.key, current.size, tool @ current.tool_from_box)
             held[arm] = None
+        elif event.kind == "restock":
+            assert event.size_m is not None
+            boxes[event.key] = Box(event.key, event.size_m, pose_to_matrix(event.world_pose))
         else:
             current = held[arm]
             assert current is not None and event.to_arm is not None

@@ -109,6 +109,8 @@ class _Contacts:
     event: Callable[[int, Array], list[SceneEvent]] | None = None
     event_at: str = ""
     arms: frozenset[str] = frozenset()
+    # at the skill's last waypoint (a station's slot refilled once the tool has left it)
+    finish: Callable[[int, Array], list[SceneEvent]] | None = None
 
 
 @dataclass
@@ -212,6 +214,8 @@ class SequentialPlanner:
         if contacts.event is not None and call.id not in self.fired:
             at = names.index(contacts.event_at) if contacts.event_at in names else -1
             contacts.event(call.arm, qs[at])
+            if contacts.finish is not None:
+                contacts.finish(call.arm, qs[-1])
             self.fired.add(call.id)
         self.q[call.arm] = qs[-1]
         if call.skill in SUPPORTS:
@@ -267,7 +271,8 @@ class SequentialPlanner:
         qs, names = self._clear_entry(call, qs, names, contacts)
         self._transit(call, qs[0], names[0], contacts.arms)
         for k in range(1, len(qs)):
-            event = contacts.event if names[k] == contacts.event_at else None
+            event = _joined(contacts.event if names[k] == contacts.event_at else None,
+                            contacts.finish if k == len(qs) - 1 else None)
             self._straight(call, "contact", qs[k - 1], qs[k], names[k - 1], names[k],
                            contacts, event)
         if call.skill in SUPPORTS:
@@ -406,10 +411,14 @@ class SequentialPlanner:
                 key = supply_key(self._supply(call))
                 footprint = supply_footprint(self.plan.supply[self._supply(call)])
             new_key = design_key(brick, self.design.bricks[brick])
+            slot = self.tracker.boxes.get(key)
+            refill = None
+            if role != "relay_pick" and self.plan.supply[self._supply(call)].station and slot:
+                refill = lambda a, q: [self.tracker.restock(a, slot)]  # noqa: E731
             return _Contacts(
                 tool_contacts(key, footprint, others), held_contacts(key, footprint, others),
                 lambda a, q: [self.tracker.attach(a, key, new_key, self.world.tool_pose(a, q))],
-                "down")
+                "down", finish=refill)
         if skill in ("place_down", "place_up") or (skill == "handover" and role == "relay_put"):
             brick = self._brick(call)
             key = design_key(brick, self.design.bricks[brick])
@@ -691,6 +700,17 @@ class SequentialPlanner:
             planning_time_s=planning_s, message=message,
         ))
 
+
+
+def _joined(*events: Callable[[int, Array], list[SceneEvent]] | None
+            ) -> Callable[[int, Array], list[SceneEvent]] | None:
+    """One event callback running the given ones in order (None when there are none)."""
+    present = [e for e in events if e is not None]
+    if not present:
+        return None
+    if len(present) == 1:
+        return present[0]
+    return lambda a, q: [event for e in present for event in e(a, q)]
 
 
 def pose_to_matrix_from(position: tuple[float, float, float],

@@ -215,6 +215,8 @@ class Execution:
         for event in segment.events:
             if event.kind == "attach":
                 self._attach(event)
+            elif event.kind == "restock":
+                self.twin.restock(event)
             elif event.kind == "detach":
                 self._press(now, segment.step, event)
             else:

@@ -153,7 +153,7 @@ class PlanFacts:
             upcoming: tuple[int, SceneEvent] | None = None
             for segment in reversed([s for s in plan.segments if s.arm == arm]):
                 facts.next_event[segment.index] = upcoming
-                mine = [e for e in segment.events if e.arm == arm]
+                mine = [e for e in segment.events if e.arm == arm and e.kind != "restock"]
                 if mine:
                     upcoming = (segment.index, mine[0])
         return facts
@@ -167,7 +167,7 @@ def _replay(event: SceneEvent, holding: list[tuple[str, Array] | None],
     elif event.kind == "detach":
         holding[event.arm] = None
         released[event.arm] = event.key
-    else:
+    elif event.kind == "handover":
         assert event.to_arm is not None and event.tool_from_object is not None
         holding[event.arm] = None
         holding[event.to_arm] = (event.key, pose_to_matrix(event.tool_from_object))

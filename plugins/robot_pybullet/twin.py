@@ -18,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet
 
-from p2p_core.artifacts.motion import MotionPlan
+from p2p_core.artifacts.motion import MotionPlan, SceneEvent
 from p2p_core.colors import design_colors
 from p2p_core.motion.geometry import design_key
-from p2p_core.motion.scene import Box, Held, box_from_artifact
+from p2p_core.motion.scene import Box, Held, box_from_artifact, pose_to_matrix
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.spatial import (
     Array,
@@ -220,6 +220,12 @@ class TwinScene:
                                            physicsClientId=self.client)
         self.bricks[brick.key] = brick
         self._grip(arm, brick, invert(self.tool_pose(arm)) @ self.brick_pose(brick.key))
+
+    def restock(self, event: SceneEvent) -> None:
+        """An operator puts a fresh brick in a station's slot (a ``restock`` event)."""
+        assert event.size_m is not None
+        self._add_brick(Box(event.key, event.size_m, pose_to_matrix(event.world_pose)),
+                        SUPPLY_COLOUR)
 
     def hold(self, arm: int, key: str, tool_from_box: Array) -> None:
         """Put a brick into the arm's tool at a given grasp (a recovery does this)."""

@@ -46,3 +46,31 @@ def test_injected_failures_are_detected_recovered_and_the_design_is_built(
     assert counts == {"injected": counts["injected"], "detected": counts["injected"],
                       "recovered": counts["injected"], "unexpected": 0}
     assert report.bricks_off_target == () and report.success
+
+
+def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin() -> None:
+    from p2p_core.config import load_config
+    from p2p_core.formats import load_design
+    from p2p_core.tpg.verify import verify_execution
+    from p2p_flows.cli.commands.plan import planning_config
+    from p2p_flows.stages import Stages
+
+    from p2p_test_support import structure_path
+
+    design = load_design(structure_path("apexmr_tower")).design
+    stages = Stages(planning_config(load_config(
+        None, overrides=["allocator.params.supply_mode=stations"]), 0))
+    sequence = stages.sequence(design)
+    moved = stages.move(design, sequence, stages.allocate(design, sequence))
+    plan, motion = moved.plan, moved.motion
+    assert motion.found, motion.failure
+    stations = {s.id for s in plan.supply if s.station}
+    picks = [s for s in plan.steps if s.supply in stations]
+    assert any(s.supply_use > 0 for s in picks), "a station is picked more than once"
+    restocks = [e for s in motion.segments for e in s.events if e.kind == "restock"]
+    assert len(restocks) == len(picks)
+    tpg = stages.schedule(plan, motion)
+    strict = PybulletBackend(PybulletParams(scene_margin_m=0.0, arm_margin_m=0.0))
+    assert verify_execution(plan, motion, tpg, strict.world(design), dt_s=0.01).ok
+    report = backend().execute(design, motion, tpg, seed=0)
+    assert report.success and report.collisions == 0 and report.bricks_off_target == ()
