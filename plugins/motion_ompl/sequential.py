@@ -146,7 +146,7 @@ class SequentialPlanner:
         self.began = time.perf_counter()
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
-        self.fired: set[int] = set()  # skills whose scene event has happened
+        self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
 
     # -- set-up -------------------------------------------------------------------------------
 
@@ -211,12 +211,11 @@ class SequentialPlanner:
         contacts = self._contacts(call, qs)
         names = [w.name for w in call.waypoints]
         self.trails[call.arm] = None
-        if contacts.event is not None and call.id not in self.fired:
-            at = names.index(contacts.event_at) if contacts.event_at in names else -1
-            contacts.event(call.arm, qs[at])
-            if contacts.finish is not None:
-                contacts.finish(call.arm, qs[-1])
-            self.fired.add(call.id)
+        at = names.index(contacts.event_at) if contacts.event_at in names else len(names) - 1
+        for event, k in ((contacts.event, at), (contacts.finish, len(names) - 1)):
+            if event is not None and (call.id, names[k]) not in self.fired:
+                event(call.arm, qs[k])
+                self.fired.add((call.id, names[k]))
         self.q[call.arm] = qs[-1]
         if call.skill in SUPPORTS:
             self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts, call.skill)
@@ -622,18 +621,14 @@ class SequentialPlanner:
             where = start + fraction * (goal - start)
             raise PlanFailure("failed", f"the straight move {start_name} -> {goal_name} is "
                               f"blocked at {fraction:.0%}{self._obstacles(arm, where)}")
-        if self.settings.probe:
-            self.q[arm] = goal
-            if event is not None:
-                event(arm, goal)
-                self.fired.add(call.id)
-            return
-        timed = time_straight(start, goal, self.contact_limits[arm],
-                              self.settings.sample_spacing_m)
         self.q[arm] = goal
         events = tuple(event(arm, goal)) if event is not None else ()
         if event is not None:
-            self.fired.add(call.id)
+            self.fired.add((call.id, goal_name))
+        if self.settings.probe:
+            return
+        timed = time_straight(start, goal, self.contact_limits[arm],
+                              self.settings.sample_spacing_m)
         self._add(call, kind, "straight", self._from_timed(arm, timed), timed.duration,
                   contacts, events, 1, timed.timing, time.perf_counter() - began,
                   start_name, goal_name)

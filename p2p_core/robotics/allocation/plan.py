@@ -15,7 +15,7 @@ import numpy as np
 
 from p2p_core.artifacts.taskplan import SkillCall, SkillDependency, SkillName, TaskStep, Waypoint
 from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice
-from p2p_core.robotics.allocation.problem import Geometry, Problem, StepSpec
+from p2p_core.robotics.allocation.problem import Problem, StepSpec
 from p2p_core.robotics.allocation.tables import ChainResult
 from p2p_core.robotics.skills import skill_patterns
 from p2p_core.robotics.spatial import matrix_to_quaternion
@@ -59,17 +59,9 @@ class _Builder:
     def receiving(self, arm: int, giver: int, part: tuple[int, int], pick_grasp: int,
                   grasp: int) -> tuple[Waypoint, ...]:
         """The receiving chain that puts the brick in this tool as its place grasp expects
-        (:meth:`Geometry.handover_receive`); the nominal one where the arm cannot reach it."""
-        table = self.problem.table
-        key = ("receive", giver, part, pick_grasp, grasp)
-        if not table.has(arm, key):
-            chain = Geometry(self.problem.cell).handover_receive(giver, arm, part, pick_grasp,
-                                                                grasp)
-            table.request(arm, key, chain)
-            table.solve()
-        if table.cost(arm, key) < float("inf"):
-            return self.chain(arm, key, "handover_receive")
-        return self.chain(arm, ("receive", giver), "handover_receive")
+        (:meth:`Geometry.handover_receive`), solved when the place columns were priced: a
+        handover column exists only where it is reachable."""
+        return self.chain(arm, ("receive", giver, part, pick_grasp, grasp), "handover_receive")
 
     def home(self, arm: int, step: int) -> int:
         robot = self.problem.cell.arms[arm]

@@ -298,9 +298,7 @@ def make_steps(design: BrickDesign, sequence: AssemblySequence, offset: tuple[in
             variants = ((grasps, support), *(
                 (press_grasps(step.model_copy(update={"press_x": o.x, "press_y": o.y,
                                                       "press_options": ()}),
-                              pose, offset, match_press)[0],
-                 o.support.model_copy(update={"x": o.support.x + offset[0],
-                                              "y": o.support.y + offset[1]}))
+                              pose, offset, match_press)[0], _shifted(o.support, offset))
                 for o in step.press_options if o.support is not None))
             grasps = tuple(dict.fromkeys(g for v, _ in variants for g in v))
         steps.append(StepSpec(number, step.brick, pose, step.skill, support, grasps, note,
@@ -309,8 +307,10 @@ def make_steps(design: BrickDesign, sequence: AssemblySequence, offset: tuple[in
 
 
 def _on_plate(support: Support | None, offset: tuple[int, int]) -> Support | None:
-    if support is None:
-        return None
+    return None if support is None else _shifted(support, offset)
+
+
+def _shifted(support: Support, offset: tuple[int, int]) -> Support:
     return support.model_copy(update={"x": support.x + offset[0], "y": support.y + offset[1]})
 
 

@@ -19,7 +19,7 @@ from dataclasses import replace
 import numpy as np
 
 from p2p_core.artifacts.taskplan import AvoidedChoice
-from p2p_core.robotics.allocation.choices import PlaceChoice
+from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice, avoids_support
 from p2p_core.robotics.allocation.problem import Problem, StepSpec
 from p2p_core.robotics.placement import N_SIDES
 
@@ -59,12 +59,12 @@ def variant_cost(problem: Problem, spec: StepSpec, variant: int, columns: list[P
     grasps, _ = spec.variants[variant]
     ids = {g.id for g in grasps}
     suffix = (variant,) if variant else ()
-    held = [a for a in avoid if a.step == spec.step and a.kind == "support"]
 
     def hold(arm: int) -> float:
-        return min((problem.table.cost(arm, ("support", spec.step, side, *suffix))
-                    for side in range(N_SIDES)
-                    if not any(a.arm == arm and a.grasp in (None, side * 7) for a in held)),
+        costs = (SupportChoice(arm, spec.step, side,
+                               problem.table.cost(arm, ("support", spec.step, side, *suffix)))
+                 for side in range(N_SIDES))
+        return min((s.cost for s in costs if not any(avoids_support(a, s) for a in avoid)),
                    default=float("inf"))
 
     return min((c.cost + hold(b) for c in columns if c.grasp in ids
