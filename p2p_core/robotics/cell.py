@@ -101,6 +101,10 @@ class SkillGeometry(_Strict):
     twist_deg: float = Field(default=16.0, description="insert-and-twist angle")
     twist_lift_m: float = Field(default=0.015, ge=0, description="retreat after the twist")
     clearance_m: float = Field(default=0.002, ge=0, description="links above table and plate")
+    brick_clearance_m: float = Field(
+        default=0.005, ge=0,
+        description="the receiving arm at the handover: its links' boxes this far from every "
+        "brick on the plate at that step (a coarse test that keeps the wrist out of the design)")
     max_joint_jump_rad: float = Field(
         default=1.0, gt=0,
         description="largest change of any joint between two consecutive fine waypoints",
@@ -223,6 +227,32 @@ class Arm:
             batch = tuple(np.shape(q)[:-1])
             return np.zeros((*batch, 0, 2)), np.zeros((*batch, 0))
         return np.stack(centres, axis=-2), np.stack(lowest, axis=-1)
+
+    def shape_boxes(self, q: Array) -> Array:
+        """World axis-aligned box ``(min xyz, max xyz)`` of each checked shape: ``(..., S, 6)``."""
+        frames = self.chain.link_frames(q)
+        boxes = []
+        for link in self.clearance_links:
+            for shape in self.chain.shapes.get(link, ()):
+                world = np.matmul(self.base, np.matmul(frames[link], shape.origin))
+                centre = world[..., :3, 3]
+                half = half_extents(shape.kind, shape.size, world[..., :3, :3])
+                boxes.append(np.concatenate([centre - half, centre + half], axis=-1))
+        if not boxes:
+            return np.zeros((*np.shape(q)[:-1], 0, 6))
+        return np.stack(boxes, axis=-2)
+
+
+def half_extents(kind: str, size: tuple[float, ...], rotation: Array) -> Array:
+    """Half sizes along world x, y, z of a shape, for a batch of orientations ``(..., 3)``."""
+    if kind == "sphere":
+        return np.full((*rotation.shape[:-2], 3), size[0])
+    if kind == "box":
+        result: Array = np.abs(rotation) @ (np.asarray(size) / 2.0)
+        return result
+    radius, length = size
+    axis = np.abs(rotation[..., :, 2])
+    return axis * length / 2.0 + radius * np.sqrt(np.clip(1.0 - axis**2, 0.0, 1.0))
 
 
 def half_height(kind: str, size: tuple[float, ...], rotation: Array) -> Array:

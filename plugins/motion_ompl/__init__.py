@@ -12,6 +12,7 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -42,6 +43,9 @@ class RRTConnectParams(BaseModel):
     rrt_time_limit_s: float = Field(default=2.0, gt=0, description="per RRT-Connect query")
     total_time_limit_s: float = Field(default=120.0, gt=0, description="whole plan")
     rrt_range_rad: float = Field(default=0.6, gt=0, description="RRT-Connect step length")
+    simplify: Literal["rope", "max"] = Field(
+        default="rope", description="path simplification: rope (OMPL's reduceVertices then "
+        "ropeShortcutPath) or max (simplifyMax: paths about 1 % shorter for 3-4x the time)")
     timing: str = Field(default="auto", pattern="^(auto|toppra)$", description="auto: "
                         "closed form for straight moves, toppra for planned paths; toppra: "
                         "toppra for every free move")
@@ -69,7 +73,7 @@ class RRTConnectPlanner:
                      "wait": 0.0},
             sample_spacing_m=p.sample_spacing_m, rrt_time_limit_s=p.rrt_time_limit_s,
             total_time_limit_s=p.total_time_limit_s, rrt_range_rad=p.rrt_range_rad,
-            timing=p.timing,
+            simplify=p.simplify, timing=p.timing,
         )
 
     def plan(self, design: BrickDesign, task_plan: TaskPlan, world: CollisionWorld,

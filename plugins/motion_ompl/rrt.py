@@ -5,8 +5,10 @@ subclass of ``ob.MotionValidator``) checks each straight edge with the world's
 ``valid_motion``, so edges are checked at the world's displacement resolution rather than
 at a fraction of the joint-space extent. Seeding: ``ou.RNG.setSeed`` right before the
 planner and its samplers are made, so a fixed seed gives the same tree and path (a query
-that runs into its time limit may still differ between runs). Simplification is OMPL's
-``simplifyMax`` (vertex reduction and shortcuts until no progress), which uses the same RNG.
+that runs into its time limit may still differ between runs). Simplification (same RNG):
+``rope``, OMPL's ``reduceVertices`` then ``ropeShortcutPath``; or ``max``, ``simplifyMax``
+(vertex reduction and shortcuts until no progress). On the fish's 24 queries rope paths were
+0.7 % longer in joint space for 28 % of the simplification time (10.2 s with max).
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ class _EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
 
 
 def plan_rrt(world: CollisionWorld, arm: int, start: Array, goal: Array, *, seed: int,
-             time_limit_s: float, range_rad: float) -> RRTResult:
+             time_limit_s: float, range_rad: float, simplify: str = "rope") -> RRTResult:
     began = time.perf_counter()
     lower, upper, _ = world.joint_limits(arm)
     dof = len(lower)
@@ -86,7 +88,12 @@ def plan_rrt(world: CollisionWorld, arm: int, start: Array, goal: Array, *, seed
     if not problem.hasSolution():
         return RRTResult("timeout", np.asarray([start]), time.perf_counter() - began)
     path = problem.getSolutionPath()
-    og.PathSimplifier(si).simplifyMax(path)
+    simplifier = og.PathSimplifier(si)
+    if simplify == "max":
+        simplifier.simplifyMax(path)
+    else:
+        simplifier.reduceVertices(path)
+        simplifier.ropeShortcutPath(path)
     vertices = np.array([[path.getState(k)[j] for j in range(dof)]
                          for k in range(path.getStateCount())])
     exact = "Exact" in text and problem.hasExactSolution()

@@ -83,6 +83,7 @@ class Settings:
     rrt_time_limit_s: float = 2.0
     total_time_limit_s: float = 120.0
     rrt_range_rad: float = 0.6
+    simplify: str = "rope"  # rope: reduceVertices + ropeShortcutPath; max: simplifyMax
     timing: str = "auto"  # auto: closed form for straight paths, toppra otherwise
     back_off_m: float = 0.08
     entry_lifts_m: tuple[float, ...] = (0.01, 0.02, 0.03, 0.05, 0.08)
@@ -345,9 +346,28 @@ class SequentialPlanner:
             moves = [-axis * d + np.array([0.0, 0.0, -d / 2]) for d in
                      self.settings.entry_lifts_m]
             moves += [np.array([0.0, 0.0, -d]) for d in self.settings.entry_lifts_m]
-        out = self._free_pose(arm, q, moves)
+            moves += [-axis * d for d in self.settings.entry_lifts_m]
+        out = self._exit_pose(arm, q, moves, contacts)
         if out is not None:
             self._straight(call, kind, q, out, last, "clear", contacts, None)
+
+    def _exit_pose(self, arm: int, q: Array, moves: list[Array], contacts: _Contacts
+                   ) -> Array | None:
+        """The first of :meth:`_free_pose`'s poses that a straight move from ``q`` reaches
+        with the skill's contacts allowed (a brick below may block the way down, not the way
+        back); the first free pose where none does, so the move's failure says what blocks."""
+        first = None
+        for move in moves:
+            moved = self._moved(arm, q, move)
+            if moved is None or not self.world.valid(arm, moved):
+                continue
+            first = moved if first is None else first
+            self._scene(arm, contacts)
+            reached, _ = self.world.valid_motion(arm, q, moved)
+            self._scene(arm, _Contacts(tool=contacts.arms, held=contacts.arms))
+            if reached:
+                return moved
+        return first
 
     def _lifts(self) -> list[Array]:
         return [np.array([0.0, 0.0, d]) for d in self.settings.entry_lifts_m]
@@ -565,7 +585,8 @@ class SequentialPlanner:
         self.queries += 1
         result = plan_rrt(world, arm, start, goal, seed=self.seed * 100_003 + self.queries,
                           time_limit_s=self.settings.rrt_time_limit_s,
-                          range_rad=self.settings.rrt_range_rad)
+                          range_rad=self.settings.rrt_range_rad,
+                          simplify=self.settings.simplify)
         if result.status != "exact":
             raise PlanFailure(result.status, f"RRT-Connect found no path to waypoint "
                               f"{goal_name} in {result.time_s:.2f} s")

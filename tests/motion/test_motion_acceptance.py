@@ -17,7 +17,8 @@ from p2p_test_support import structure_path
 pytestmark = pytest.mark.slow  # a full plan of a design: a few seconds each
 
 
-@pytest.mark.parametrize("structure", ["apexmr_faucet_pedestal", "apexmr_vessel"])
+@pytest.mark.parametrize("structure", ["apexmr_faucet_pedestal", "apexmr_vessel",
+                                       "apexmr_fish_high_pedestal"])
 def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) -> None:
     design = load_design(structure_path(structure)).design
     stages = Stages(planning_config(P2PConfig(), None))

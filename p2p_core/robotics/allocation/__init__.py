@@ -22,6 +22,7 @@ from p2p_core.robotics.allocation.checker import Violation, check_plan
 from p2p_core.robotics.allocation.choices import Penalties, place_choices, support_choices
 from p2p_core.robotics.allocation.diagnose import diagnose
 from p2p_core.robotics.allocation.milp import Weights, solve_allocation
+from p2p_core.robotics.allocation.obstruction import placed_boxes
 from p2p_core.robotics.allocation.plan import build_skills, step_cost_total
 from p2p_core.robotics.allocation.problem import (
     Geometry,
@@ -171,6 +172,7 @@ def build_targets(design: BrickDesign, sequence: AssemblySequence, cell: Workcel
     problem = Problem(cell, offset, make_steps(design, sequence, offset, options.match_press),
                       ChainTable(cell, weights))
     problem.relay_enabled = cell.spec.relay is not None
+    problem.placed = placed_boxes(design, sequence, offset, cell.spec.plate)
     request_targets(problem, geometry)
     return problem
 

@@ -124,7 +124,10 @@ def _cheapest_per_supply(columns: list[PlaceChoice]) -> list[PlaceChoice]:
 @dataclass(frozen=True)
 class _Givers:
     """Per supply brick of one part, the cheapest other arm to hand it over or relay it:
-    the giver, its pick grasp and the cost of its part of the transfer (inf if none)."""
+    the giver ``(T,)``, its candidate pick grasps ``(T, C)`` and the cost of its part of the
+    transfer with each ``(T, C)`` (inf if none). A relay has one candidate; a handover one
+    per side of the brick, because the side the giver holds decides how the brick turns on
+    its way to the receiver, and so where the receiver's wrist ends up."""
 
     giver: np.ndarray
     grasp: np.ndarray
@@ -134,22 +137,31 @@ class _Givers:
 def _best_giver(problem: Problem, arrays: CostArrays, receiver: int, part: tuple[int, int],
                 supply: np.ndarray, kind: Transfer) -> _Givers:
     n = len(supply)
-    best = _Givers(np.full(n, -1), np.full(n, -1), np.full(n, np.inf))
+    width = N_SIDES if kind == "handover" else 1
+    best = _Givers(np.full(n, -1), np.full((n, width), -1), np.full((n, width), np.inf))
     for giver in range(problem.n_arms):
         if giver == receiver:
             continue
         pick = arrays.pick[giver][supply]  # (n, 28)
         if kind == "handover":
-            extra = arrays.give[giver][receiver] + arrays.receive[receiver][giver]
-            total = pick + extra
+            total = pick + arrays.give[giver][receiver] + arrays.receive[receiver][giver]
+            grasp, cost = _cheapest_per_side(total)
         else:
             total = pick + arrays.relay_put[giver][part][None, :]
-        grasp = np.argmin(total, axis=1)
-        cost = total[np.arange(n), grasp]
-        better = cost < best.cost
+            grasp = np.argmin(total, axis=1)[:, None]
+            cost = np.take_along_axis(total, grasp, axis=1)
+        better = cost.min(axis=1) < best.cost.min(axis=1)
         best.giver[better], best.grasp[better] = giver, grasp[better]
         best.cost[better] = cost[better]
     return best
+
+
+def _cheapest_per_side(total: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``total (n, 28)``, the cheapest grasp of each side and its cost ``(n, 4)``."""
+    by_side = total.reshape(len(total), N_SIDES, -1)
+    offset = np.argmin(by_side, axis=2)
+    cost = np.take_along_axis(by_side, offset[:, :, None], axis=2)[:, :, 0]
+    return np.arange(N_SIDES)[None, :] * by_side.shape[2] + offset, cost
 
 
 def _step_table(problem: Problem, arrays: CostArrays, penalties: Penalties, spec: StepSpec,
@@ -160,17 +172,7 @@ def _step_table(problem: Problem, arrays: CostArrays, penalties: Penalties, spec
     step and placing arm; transfer codes 0 none, 1 handover, 2 relay."""
     t, g = len(supply), len(grasps)
     if spec.skill == "place_up":
-        # the receiving tool must hold the brick where the place grasp needs it: the exact
-        # receiving chain replaces the nominal one priced in the giver's cost
-        nominal = np.array([arrays.receive[arm].get(int(k), np.inf) if k >= 0 else np.inf
-                            for k in handover.giver])
-        exact = _exact_receives(problem, arm, spec.pose.part, handover, grasps)
-        given = np.full(t, np.inf)
-        np.subtract(handover.cost, nominal, out=given, where=np.isfinite(handover.cost))
-        cost = given[:, None] + exact + place[None, :] + penalties.handover
-        giver = np.broadcast_to(handover.giver[:, None], (t, g))
-        pick_grasp = np.broadcast_to(handover.grasp[:, None], (t, g))
-        return cost, np.ones(t, dtype=int), giver, pick_grasp
+        return _handover_table(problem, arrays, penalties, spec, arm, grasps, place, handover)
     own = arrays.pick[arm][supply][:, grasps] + place[None, :]
     able = arrays.can_pick(arm)[supply]
     cost = np.where(able[:, None], own, np.inf)
@@ -179,37 +181,64 @@ def _step_table(problem: Problem, arrays: CostArrays, penalties: Penalties, spec
     pick_grasp = np.broadcast_to(grasps[None, :], (t, g)).copy()
     if problem.relay_enabled:
         take = arrays.relay_pick[arm][spec.pose.part][grasps]
-        relayed = relay.cost[:, None] + take[None, :] + place[None, :] + penalties.relay
+        relayed = relay.cost[:, :1] + take[None, :] + place[None, :] + penalties.relay
         use = ~able
         cost[use] = relayed[use]
         transfer[use] = 2
         giver[use] = relay.giver[use][:, None]
-        pick_grasp[use] = relay.grasp[use][:, None]
+        pick_grasp[use] = relay.grasp[use][:, :1]
     return cost, transfer, giver, pick_grasp
 
 
-def _exact_receives(problem: Problem, arm: int, part: tuple[int, int], givers: _Givers,
+def _handover_table(problem: Problem, arrays: CostArrays, penalties: Penalties,
+                    spec: StepSpec, arm: int, grasps: np.ndarray, place: np.ndarray,
+                    handover: _Givers) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_step_table` of a place-up: the receiving tool must hold the brick where the
+    place grasp needs it, so the exact receiving chain of each (pick grasp, place grasp)
+    replaces the nominal one priced in the giver's cost, and the cheapest pick grasp is kept
+    per place grasp."""
+    t, g = len(handover.giver), len(grasps)
+    nominal = np.array([arrays.receive[arm].get(int(k), np.inf) if k >= 0 else np.inf
+                        for k in handover.giver])
+    exact = _exact_receives(problem, arm, spec, handover, grasps)  # (T, C, G)
+    given = np.full(handover.cost.shape, np.inf)
+    np.subtract(handover.cost, nominal[:, None], out=given, where=np.isfinite(handover.cost))
+    total = given[:, :, None] + exact
+    best = np.argmin(total, axis=1)  # (T, G)
+    cost = np.take_along_axis(total, best[:, None, :], axis=1)[:, 0] + place[None, :] \
+        + penalties.handover
+    giver = np.broadcast_to(handover.giver[:, None], (t, g))
+    pick_grasp = np.take_along_axis(handover.grasp, best, axis=1)
+    return cost, np.ones(t, dtype=int), giver, pick_grasp
+
+
+def _exact_receives(problem: Problem, arm: int, spec: StepSpec, givers: _Givers,
                     grasps: np.ndarray) -> np.ndarray:
-    """``(T, G)``: the cost of ``arm`` receiving each supply row's brick from its giver
-    (with the giver's pick grasp) where each place grasp needs it (inf where it cannot);
-    the chains are solved in one batch (:meth:`Geometry.handover_receive`)."""
-    table = problem.table
-    geometry: Geometry | None = None
-    keys = [[("receive", int(giver), part, int(pick), int(grasp)) for grasp in grasps]
-            if giver >= 0 and np.isfinite(cost) else []
-            for giver, pick, cost in zip(givers.giver, givers.grasp, givers.cost, strict=True)]
-    missing = {key for row in keys for key in row if not table.has(arm, key)}
-    for key in missing:
-        geometry = geometry or Geometry(problem.cell)
-        _, giver, _, pick, grasp = key
-        table.request(arm, key, geometry.handover_receive(int(giver), arm, part, int(pick),
-                                                          int(grasp)))
+    """``(T, C, G)``: the cost of ``arm`` receiving each supply row's brick from its giver
+    with each candidate pick grasp, where each place grasp needs it: inf where it cannot, or
+    where its links would meet a brick already on the plate at this step. The chains are
+    solved in one batch (:meth:`Geometry.handover_receive`)."""
+    table, part = problem.table, spec.pose.part
+    rows, width = givers.grasp.shape
+    keys: dict[tuple[int, int], list[tuple[str, int, tuple[int, int], int, int]]] = {}
+    for r in range(rows):
+        for c in range(width):
+            if givers.giver[r] >= 0 and np.isfinite(givers.cost[r, c]):
+                keys[(r, c)] = [("receive", int(givers.giver[r]), part, int(givers.grasp[r, c]),
+                                 int(grasp)) for grasp in grasps]
+    missing = {key for row in keys.values() for key in row if not table.has(arm, key)}
     if missing:
+        geometry = Geometry(problem.cell)
+        for key in missing:
+            _, giver, _, pick, grasp = key
+            table.request(arm, key, geometry.handover_receive(giver, arm, part, pick, grasp))
         table.solve()
-    out = np.full((len(keys), len(grasps)), np.inf)
-    for r, row in enumerate(keys):
-        for c, key in enumerate(row):
-            out[r, c] = table.cost(arm, key)
+    out = np.full((rows, width, len(grasps)), np.inf)
+    for (r, c), row in keys.items():
+        for column, key in enumerate(row):
+            cost = table.cost(arm, key)
+            if np.isfinite(cost) and problem.usable_at(arm, key, spec.step):
+                out[r, c, column] = cost
     return out
 
 

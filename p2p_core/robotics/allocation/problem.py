@@ -13,7 +13,7 @@ Chain keys in the table (per arm):
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -21,6 +21,12 @@ import numpy as np
 
 from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep, Support
 from p2p_core.bricks import BrickDesign
+from p2p_core.robotics.allocation.obstruction import (
+    NEVER,
+    PlacedBoxes,
+    first_blocking_step,
+    usable_at,
+)
 from p2p_core.robotics.allocation.tables import ChainTable
 from p2p_core.robotics.cell import SupplyMode, Workcell
 from p2p_core.robotics.placement import (
@@ -93,7 +99,9 @@ class Problem:
     supply: list[tuple[int, BrickPose]] = field(default_factory=list)
     stations: frozenset[int] = frozenset()  # supply slots restocked after every pick
     relay_enabled: bool = False
+    placed: PlacedBoxes | None = None  # the design's bricks, for chains posed off the design
     _arrays: CostArrays | None = None
+    _blocking: dict[tuple[int, Hashable], int] = field(default_factory=dict)
 
     @property
     def n_arms(self) -> int:
@@ -110,6 +118,18 @@ class Problem:
 
     def pick_cost(self, arm: int, supply: int, grasp: int) -> float:
         return self.table.cost(arm, ("pick", supply, grasp))
+
+    def usable_at(self, arm: int, key: Hashable, step: int) -> bool:
+        """Whether a solved chain keeps clear of the bricks on the plate at ``step``
+        (:mod:`.obstruction`; always true without :attr:`placed`)."""
+        if self.placed is None:
+            return True
+        if (arm, key) not in self._blocking:
+            result = self.table.get(arm, key)
+            self._blocking[(arm, key)] = first_blocking_step(
+                self.cell.arms[arm], result.q, self.placed,
+                self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
+        return usable_at(self._blocking[(arm, key)], step)
 
     def can_pick(self, arm: int, supply: int) -> bool:
         """Whether ``arm`` can pick that supply brick with a grasp some step places with."""
