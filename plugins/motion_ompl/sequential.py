@@ -148,6 +148,8 @@ class SequentialPlanner:
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
         self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
+        self.arm_time = [0.0] * self.n_arms  # each arm's own time in the plan so far
+        self.restocked_at: dict[str, float] = {}  # station slot -> its arm's time at restock
 
     # -- set-up -------------------------------------------------------------------------------
 
@@ -270,6 +272,7 @@ class SequentialPlanner:
         self._make_way(call, qs, contacts)
         qs, names = self._clear_entry(call, qs, names, contacts)
         self._transit(call, qs[0], names[0], contacts.arms)
+        self._await_restock(call)
         for k in range(1, len(qs)):
             event = _joined(contacts.event if names[k] == contacts.event_at else None,
                             contacts.finish if k == len(qs) - 1 else None)
@@ -527,13 +530,28 @@ class SequentialPlanner:
         found = describe(arm, q) if describe is not None else []
         return f" (too close: {', '.join(found[:4])})" if found else ""
 
-    def _dwell(self, call: SkillCall, duration: float) -> None:
+    def _dwell(self, call: SkillCall, duration: float, message: str = "") -> None:
         if duration <= 0 or self.settings.probe:
             return
         q = self.q[call.arm]
         trajectory = self._trajectory(call.arm, np.array([0.0, duration]), np.stack([q, q]))
         self._add(call, "dwell", "dwell", trajectory, duration, _Contacts(), (), 1, "none", 0.0,
-                  "", "")
+                  "", "", message)
+
+    def _await_restock(self, call: SkillCall) -> None:
+        """A station slot is refilled by an operator within ``restock_s`` of the pick that
+        emptied it: the arm waits above the slot for what is left of that time. The wait is
+        measured on the arm's own time, which a schedule of the graph can only stretch (one
+        arm picks each station), so every schedule keeps it too."""
+        if call.skill != "pick" or call.role == "relay_pick" or call.supply is None:
+            return
+        brick = self.plan.supply[call.supply]
+        since = self.restocked_at.get(supply_key(call.supply))
+        if not brick.station or since is None:
+            return
+        left = brick.restock_s - (self.arm_time[call.arm] - since)
+        self._dwell(call, left, f"waits {left:.2f} s for the operator to restock station "
+                    f"{call.supply}")
 
     def _retreat(self, call: SkillCall) -> None:
         trail = self.trails[call.arm]
@@ -707,6 +725,9 @@ class SequentialPlanner:
              trajectory: Trajectory, duration: float, contacts: _Contacts,
              events: tuple[SceneEvent, ...], pieces: int, timing: Any, planning_s: float,
              start: str, goal: str, message: str = "") -> None:
+        self.arm_time[call.arm] += duration
+        self.restocked_at.update({e.key: self.arm_time[call.arm] for e in events
+                                  if e.kind == "restock"})
         self.segments.append(MotionSegment(
             index=len(self.segments), skill=call.id, skill_name=call.skill, arm=call.arm,
             step=call.step, kind=kind, start=start, goal=goal, status=status,

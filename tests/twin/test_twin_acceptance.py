@@ -7,6 +7,8 @@ stages (a failure names the stage and its reason); the twin's checks are the ass
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from twin_cases import backend, full_plan
 
@@ -48,7 +50,23 @@ def test_injected_failures_are_detected_recovered_and_the_design_is_built(
     assert report.bricks_off_target == () and report.success
 
 
-def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin() -> None:
+def _slow_restock_cell(folder: Path, restock_s: float) -> Path:
+    """The default cell with another operator restock time (URDF paths made absolute)."""
+    import yaml
+
+    from p2p_core.robotics.cell import default_cell_path
+
+    source = default_cell_path()
+    data = yaml.safe_load(source.read_text(encoding="utf-8"))
+    for robot in data["robots"]:
+        robot["urdf"] = str((source.parent / robot["urdf"]).resolve())
+    data["supply"]["restock_s"] = restock_s
+    path = folder / "slow_restock.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return path
+
+
+def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin(tmp_path) -> None:
     from p2p_core.config import load_config
     from p2p_core.formats import load_design
     from p2p_core.tpg.verify import verify_execution
@@ -58,8 +76,10 @@ def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin() -> Non
     from p2p_test_support import structure_path
 
     design = load_design(structure_path("apexmr_tower")).design
+    cell = _slow_restock_cell(tmp_path, restock_s=30.0)  # longer than a pick-to-pick cycle
     stages = Stages(planning_config(load_config(
-        None, overrides=["allocator.params.supply_mode=stations"]), 0))
+        None, overrides=["allocator.params.supply_mode=stations",
+                         f"allocator.params.cell={cell}", f"robot.params.cell={cell}"]), 0))
     sequence = stages.sequence(design)
     moved = stages.move(design, sequence, stages.allocate(design, sequence))
     plan, motion = moved.plan, moved.motion
@@ -72,5 +92,22 @@ def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin() -> Non
     tpg = stages.schedule(plan, motion)
     strict = PybulletBackend(PybulletParams(scene_margin_m=0.0, arm_margin_m=0.0))
     assert verify_execution(plan, motion, tpg, strict.world(design), dt_s=0.01).ok
+    # the operator's restock time passes before a station is picked again, in the schedule
+    supply_of = {c.id: c.supply for c in plan.skills if c.skill == "pick"}
+    restock_s = {s.id: s.restock_s for s in plan.supply}
+    refilled: dict[str, float] = {}
+    waited = 0
+    for k, segment in enumerate(motion.segments):
+        start = tpg.segment_start_s[k]
+        supply = supply_of.get(segment.skill)
+        key = f"supply:{supply}"
+        if segment.kind == "contact" and supply in stations and key in refilled:
+            assert start >= refilled.pop(key) + restock_s[supply] - 1e-4, segment
+            waited += 1
+        for event in segment.events:
+            if event.kind == "restock":
+                refilled[event.key] = start + segment.duration_s
+    assert waited > 0
+    assert any("restock station" in s.message for s in motion.segments if s.kind == "dwell")
     report = backend().execute(design, motion, tpg, seed=0)
     assert report.success and report.collisions == 0 and report.bricks_off_target == ()
