@@ -27,7 +27,7 @@ stability: {name: piqp, params: {}}
 # is held by one (its lever tool), pushes from below no lower than layer 7 (docs/sequence.md).
 sequencer: {name: disassembly, params: {time_budget_s: 20.0, small_press: true,
                                         support_from_below_min_layer: 7}}
-allocator: {name: milp, params: {supply_mode: single}}   # stations: see docs/workcell.md
+allocator: {name: milp, params: {}}   # supply: the cell's auto (single bricks or stations, docs/workcell.md)
 motion_planner: {name: rrtconnect, params: {}}
 scheduler: {name: tpg, params: {}}
 robot: {name: pybullet, params: {}}       # the digital twin (also the collision world)

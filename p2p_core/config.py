@@ -93,12 +93,9 @@ class P2PConfig(_Strict):
         default_factory=lambda: PluginChoice(name="disassembly", params={
             "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7})
     )
-    # Single supply bricks until the motion planner and the twin restock stations between
-    # picks of one slot (see docs/workcell.md): a design too big for the bands then ends as
-    # a typed "infeasible" instead of failing later.
-    allocator: PluginChoice | None = Field(
-        default_factory=lambda: PluginChoice(name="milp", params={"supply_mode": "single"})
-    )
+    # The supply follows the cell's mode (auto: single bricks, stations for long sequences
+    # or where single bricks do not fit; docs/workcell.md).
+    allocator: PluginChoice | None = _default("milp")
     motion_planner: PluginChoice | None = _default("rrtconnect")
     scheduler: PluginChoice | None = _default("tpg")
     robot: PluginChoice | None = _default("pybullet")
