@@ -17,4 +17,7 @@ export PREFECT_SERVER_EPHEMERAL_STARTUP_TIMEOUT_SECONDS=90
 echo "== ruff"; .venv/bin/ruff check .
 echo "== mypy p2p_core"; .venv/bin/mypy p2p_core
 echo "== import-linter"; .venv/bin/lint-imports
-echo "== pytest"; .venv/bin/pytest -q "$@"
+# Two workers (the machines have two cores), each test file on one worker, so module
+# fixtures and per-process caches stay shared within a file (here: 13.3 min against 17.7 in
+# one process; work stealing per test took 14.1). Pass -n 0 to run in one process.
+echo "== pytest"; .venv/bin/pytest -q -n 2 --dist loadfile "$@"

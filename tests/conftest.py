@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
 from p2p_test_support import STRUCTURES, run_cli
+
+# Under pytest-xdist each worker is its own process: give it its own Prefect home (the
+# ephemeral server's database), so two workers never share one SQLite file.
+if os.environ.get("PYTEST_XDIST_WORKER") and os.environ.get("PREFECT_HOME"):
+    _home = Path(os.environ["PREFECT_HOME"]) / os.environ["PYTEST_XDIST_WORKER"]
+    _home.mkdir(parents=True, exist_ok=True)
+    os.environ["PREFECT_HOME"] = str(_home)
 
 
 @pytest.fixture(scope="session")
