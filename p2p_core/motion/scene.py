@@ -87,6 +87,12 @@ def box_from_artifact(box: SceneBox) -> Box:
     return Box(box.key, box.size_m, pose_to_matrix(box.pose))
 
 
+def restocked_box(event: SceneEvent) -> Box:
+    """The fresh brick a ``restock`` event puts back in a station's slot."""
+    assert event.kind == "restock" and event.size_m is not None
+    return Box(event.key, event.size_m, pose_to_matrix(event.world_pose))
+
+
 def box_to_artifact(box: Box) -> SceneBox:
     return SceneBox(key=box.key, size_m=box.size, pose=matrix_to_pose(box.pose))
 
@@ -166,8 +172,7 @@ class SceneTracker:
             self.boxes[event.key] = Box(event.key, held.size, pose_to_matrix(event.world_pose))
             self.held[event.arm] = None
         elif event.kind == "restock":
-            assert event.size_m is not None
-            self.boxes[event.key] = Box(event.key, event.size_m, pose_to_matrix(event.world_pose))
+            self.boxes[event.key] = restocked_box(event)
         else:
             held = self._holding(event.arm)
             assert event.to_arm is not None and event.tool_from_object is not None

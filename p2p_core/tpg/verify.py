@@ -33,7 +33,7 @@ import numpy as np
 from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
 from p2p_core.artifacts.tpg import TemporalPlanGraph
-from p2p_core.motion.scene import Box, Held, Scene, pose_to_matrix
+from p2p_core.motion.scene import Box, Held, Scene, pose_to_matrix, restocked_box
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.spatial import Array, invert
 
@@ -223,8 +223,7 @@ def _apply(run: _Run, timeline: _Timeline, boxes: dict[str, Box], held: list[Hel
             boxes[event.key] = Box(event.key, current.size, tool @ current.tool_from_box)
             held[arm] = None
         elif event.kind == "restock":
-            assert event.size_m is not None
-            boxes[event.key] = Box(event.key, event.size_m, pose_to_matrix(event.world_pose))
+            boxes[event.key] = restocked_box(event)
         else:
             current = held[arm]
             assert current is not None and event.to_arm is not None

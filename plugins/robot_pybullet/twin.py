@@ -21,7 +21,7 @@ import pybullet
 from p2p_core.artifacts.motion import MotionPlan, SceneEvent
 from p2p_core.colors import design_colors
 from p2p_core.motion.geometry import design_key
-from p2p_core.motion.scene import Box, Held, box_from_artifact, pose_to_matrix
+from p2p_core.motion.scene import Box, Held, box_from_artifact, restocked_box
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.spatial import (
     Array,
@@ -223,9 +223,7 @@ class TwinScene:
 
     def restock(self, event: SceneEvent) -> None:
         """An operator puts a fresh brick in a station's slot (a ``restock`` event)."""
-        assert event.size_m is not None
-        self._add_brick(Box(event.key, event.size_m, pose_to_matrix(event.world_pose)),
-                        SUPPLY_COLOUR)
+        self._add_brick(restocked_box(event), SUPPLY_COLOUR)
 
     def hold(self, arm: int, key: str, tool_from_box: Array) -> None:
         """Put a brick into the arm's tool at a given grasp (a recovery does this)."""
