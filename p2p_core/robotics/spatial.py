@@ -154,3 +154,18 @@ def quaternion_to_matrix(quat: Array | Sequence[float]) -> Array:
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+def boxes_overlap(a: Array, b: Array, margin: float) -> Array:
+    """Whether boxes ``a (..., 6)`` and ``b (..., 6)`` (min xyz, max xyz; broadcast) come
+    within ``margin`` of each other."""
+    result: Array = np.all(
+        (a[..., :3] <= b[..., 3:] + margin) & (b[..., :3] <= a[..., 3:] + margin), axis=-1)
+    return result
+
+
+def box_of_box(size: Sequence[float], pose: Array) -> Array:
+    """Axis-aligned box ``(6,)`` around an oriented box of ``size`` centred at ``pose``."""
+    half = np.abs(pose[:3, :3]) @ (np.asarray(size) / 2.0)
+    result: Array = np.concatenate([pose[:3, 3] - half, pose[:3, 3] + half])
+    return result

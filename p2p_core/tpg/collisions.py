@@ -23,7 +23,7 @@ import numpy as np
 
 from p2p_core.motion.scene import Held, Scene
 from p2p_core.protocols import CollisionWorld
-from p2p_core.robotics.spatial import Array
+from p2p_core.robotics.spatial import Array, boxes_overlap
 from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
 
@@ -118,8 +118,7 @@ def _pairs_near(a: Array, b: Array, margin: float, budget: int = 4_000_000) -> A
     node's whole arm go first; bodies are compared only for the node pairs that pass."""
     whole_a = np.concatenate([a[..., :3].min(axis=1), a[..., 3:].max(axis=1)], axis=-1)
     whole_b = np.concatenate([b[..., :3].min(axis=1), b[..., 3:].max(axis=1)], axis=-1)
-    coarse = np.all((whole_a[:, None, :3] <= whole_b[None, :, 3:] + margin)
-                    & (whole_b[None, :, :3] <= whole_a[:, None, 3:] + margin), axis=-1)
+    coarse = boxes_overlap(whole_a[:, None], whole_b[None], margin)
     out = np.zeros(coarse.shape, dtype=bool)
     us, vs = np.nonzero(coarse)
     step = max(1, budget // max(1, a.shape[1] * b.shape[1]))

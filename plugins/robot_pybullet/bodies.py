@@ -199,19 +199,6 @@ def _static_links(arm: Arm) -> list[str]:
     return links
 
 
-def boxes_overlap(a: Array, b: Array, margin: float) -> Array:
-    """Whether boxes ``a (..., 6)`` and ``b (..., 6)`` (broadcast) come within ``margin``."""
-    result: Array = np.all(
-        (a[..., :3] <= b[..., 3:] + margin) & (b[..., :3] <= a[..., 3:] + margin), axis=-1)
-    return result
-
-
-def box_of_box(size: tuple[float, float, float], pose: Array) -> Array:
-    """Axis-aligned box ``(6,)`` around an oriented box."""
-    half = np.abs(pose[:3, :3]) @ (np.asarray(size) / 2.0)
-    return np.concatenate([pose[:3, 3] - half, pose[:3, 3] + half])
-
-
 def quaternions(rotations: Array) -> Array:
     """Quaternions ``(..., 4)`` (x, y, z, w, pybullet's order) of rotation matrices."""
     flat = np.asarray(rotations).reshape(-1, 3, 3)

@@ -25,14 +25,14 @@ from p2p_core.motion.scene import Box, Scene, arm_part
 from p2p_core.motion.timing import displacement_bound, samples_needed
 from p2p_core.protocols import Joints
 from p2p_core.robotics.cell import Workcell
-from p2p_core.robotics.spatial import Array, matrix_to_quaternion, pose
-from p2p_plugins.robot_pybullet.bodies import (
-    ArmBodies,
+from p2p_core.robotics.spatial import (
+    Array,
     box_of_box,
     boxes_overlap,
-    obb_overlap,
-    quaternions,
+    matrix_to_quaternion,
+    pose,
 )
+from p2p_plugins.robot_pybullet.bodies import ArmBodies, obb_overlap, quaternions
 
 AWAY = (0.0, 0.0, -100.0)
 TABLE_THICKNESS_M = 0.02

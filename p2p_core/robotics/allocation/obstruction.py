@@ -19,7 +19,7 @@ from p2p_core.artifacts.sequence import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.robotics.cell import Arm, PlateSpec
 from p2p_core.robotics.placement import BrickPose, PlateFrame
-from p2p_core.robotics.spatial import Array
+from p2p_core.robotics.spatial import Array, boxes_overlap
 
 ALWAYS = -1  # the step at which a fixed brick appears
 NEVER = 1 << 30  # the first blocking step of a chain no brick blocks
@@ -43,12 +43,14 @@ def placed_boxes(design: BrickDesign, sequence: AssemblySequence, offset: tuple[
         step = ALWAYS if brick.fixed else order.get(index)
         if step is None:
             continue
-        pose = BrickPose.of(brick, offset)
+        placed = BrickPose.of(brick, offset)
+        x0, y0, x1, y1 = placed.x, placed.y, placed.x + placed.h, placed.y + placed.w
+        # all four corners: on a turned plate any of them can be the extreme one
         corners = frame.studs_to_world_xy(np.array(
-            [[pose.x, pose.y], [pose.x + pose.h, pose.y + pose.w]], dtype=float))
+            [[x0, y0], [x1, y0], [x0, y1], [x1, y1]], dtype=float))
         lo, hi = corners.min(axis=0), corners.max(axis=0)
-        boxes.append([lo[0], lo[1], frame.layer_bottom_z(pose.z),
-                      hi[0], hi[1], frame.layer_top_z(pose.z)])
+        boxes.append([lo[0], lo[1], frame.layer_bottom_z(placed.z),
+                      hi[0], hi[1], frame.layer_top_z(placed.z)])
         steps.append(step)
     return PlacedBoxes(np.array(boxes, dtype=float).reshape(-1, 6), np.array(steps, dtype=int))
 
@@ -60,9 +62,7 @@ def first_blocking_step(arm: Arm, q: Array, placed: PlacedBoxes, margin: float) 
     if len(placed.step) == 0 or not np.all(np.isfinite(q)):
         return NEVER
     links = arm.shape_boxes(q).reshape(-1, 6)
-    near = np.all((links[:, None, :3] <= placed.boxes[None, :, 3:] + margin)
-                  & (placed.boxes[None, :, :3] <= links[:, None, 3:] + margin), axis=-1)
-    hit = near.any(axis=0)
+    hit = boxes_overlap(links[:, None], placed.boxes[None], margin).any(axis=0)
     return int(placed.step[hit].min()) + 1 if hit.any() else NEVER
 
 
