@@ -8,6 +8,7 @@ YAML file (and URDF), not new code. :class:`Workcell` is the loaded, ready-to-us
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -18,7 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from p2p_core.errors import ConfigError
-from p2p_core.robotics.chain import KinematicChain, with_tool_length
+from p2p_core.robotics.chain import CollisionShape, KinematicChain, with_tool_length
 from p2p_core.robotics.ik import IKBatch, IKOptions, IKSolver
 from p2p_core.robotics.spatial import Array, invert, pose_xyz_yaw
 from p2p_core.robotics.urdf import load_chain
@@ -215,14 +216,12 @@ class Arm:
     def shape_lowest_points(self, q: Array) -> tuple[Array, Array]:
         """World (x, y) of each checked shape's centre and its lowest z, shapes on the last
         axis: both ``(..., S)``."""
-        frames = self.chain.link_frames(q)
         centres, lowest = [], []
-        for link in self.clearance_links:
-            for shape in self.chain.shapes.get(link, ()):
-                world = np.matmul(self.base, np.matmul(frames[link], shape.origin))
-                rotation, centre = world[..., :3, :3], world[..., :3, 3]
-                lowest.append(centre[..., 2] - half_height(shape.kind, shape.size, rotation))
-                centres.append(centre[..., :2])
+        for shape, world in self._checked_shapes(q):
+            centre = world[..., :3, 3]
+            lowest.append(centre[..., 2] - half_extents(shape.kind, shape.size,
+                                                        world[..., :3, :3], axis=2))
+            centres.append(centre[..., :2])
         if not lowest:
             batch = tuple(np.shape(q)[:-1])
             return np.zeros((*batch, 0, 2)), np.zeros((*batch, 0))
@@ -230,42 +229,39 @@ class Arm:
 
     def shape_boxes(self, q: Array) -> Array:
         """World axis-aligned box ``(min xyz, max xyz)`` of each checked shape: ``(..., S, 6)``."""
-        frames = self.chain.link_frames(q)
         boxes = []
-        for link in self.clearance_links:
-            for shape in self.chain.shapes.get(link, ()):
-                world = np.matmul(self.base, np.matmul(frames[link], shape.origin))
-                centre = world[..., :3, 3]
-                half = half_extents(shape.kind, shape.size, world[..., :3, :3])
-                boxes.append(np.concatenate([centre - half, centre + half], axis=-1))
+        for shape, world in self._checked_shapes(q):
+            centre = world[..., :3, 3]
+            half = half_extents(shape.kind, shape.size, world[..., :3, :3])
+            boxes.append(np.concatenate([centre - half, centre + half], axis=-1))
         if not boxes:
             return np.zeros((*np.shape(q)[:-1], 0, 6))
         return np.stack(boxes, axis=-2)
 
+    def _checked_shapes(self, q: Array) -> Iterator[tuple[CollisionShape, Array]]:
+        """Each checked shape with its world pose at ``q`` (batched like ``q``), in the
+        order of :meth:`shape_links`."""
+        frames = self.chain.link_frames(q)
+        for link in self.clearance_links:
+            for shape in self.chain.shapes.get(link, ()):
+                yield shape, np.matmul(self.base, np.matmul(frames[link], shape.origin))
 
-def half_extents(kind: str, size: tuple[float, ...], rotation: Array) -> Array:
-    """Half sizes along world x, y, z of a shape, for a batch of orientations ``(..., 3)``."""
+
+def half_extents(kind: str, size: tuple[float, ...], rotation: Array,
+                 axis: int | None = None) -> Array:
+    """How far a shape reaches from its centre along world x, y and z ``(..., 3)``, or along
+    one world ``axis`` only ``(...)`` (2: how far below its centre), for a batch of
+    orientations."""
+    rows = slice(None) if axis is None else axis
     if kind == "sphere":
-        return np.full((*rotation.shape[:-2], 3), size[0])
+        shape = rotation.shape[:-2] if axis is not None else (*rotation.shape[:-2], 3)
+        return np.full(shape, size[0])
     if kind == "box":
-        result: Array = np.abs(rotation) @ (np.asarray(size) / 2.0)
+        result: Array = np.abs(rotation[..., rows, :]) @ (np.asarray(size) / 2.0)
         return result
     radius, length = size
-    axis = np.abs(rotation[..., :, 2])
-    return axis * length / 2.0 + radius * np.sqrt(np.clip(1.0 - axis**2, 0.0, 1.0))
-
-
-def half_height(kind: str, size: tuple[float, ...], rotation: Array) -> Array:
-    """How far below its centre a shape reaches, for a batch of orientations."""
-    if kind == "sphere":
-        return np.full(rotation.shape[:-2], size[0])
-    if kind == "box":
-        half = np.asarray(size) / 2.0
-        result: Array = np.abs(rotation[..., 2, :]) @ half
-        return result
-    radius, length = size
-    axis_z = np.abs(rotation[..., 2, 2])
-    return axis_z * length / 2.0 + radius * np.sqrt(np.clip(1.0 - axis_z**2, 0.0, 1.0))
+    along = np.abs(rotation[..., rows, 2])
+    return along * length / 2.0 + radius * np.sqrt(np.clip(1.0 - along**2, 0.0, 1.0))
 
 
 def _default_clearance_links(chain: KinematicChain) -> tuple[str, ...]:

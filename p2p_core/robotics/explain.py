@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from p2p_core.robotics.cell import Arm, Workcell, half_height
+from p2p_core.robotics.cell import Arm, Workcell, half_extents
 from p2p_core.robotics.ik import IKSolver
 from p2p_core.robotics.spatial import Array
 from p2p_core.robotics.waypoints import CLEARANCE, JOINT_JUMP, OK, UNREACHABLE
@@ -179,7 +179,7 @@ def bottom_hold_floor(cell: Workcell, arm: Arm) -> tuple[float, str]:
     for link in rigid:
         for shape in chain.shapes.get(link, ()):
             world = level @ inverse_tcp @ frames[link] @ shape.origin
-            low = world[2, 3] - float(half_height(shape.kind, shape.size, world[:3, :3]))
+            low = world[2, 3] - float(half_extents(shape.kind, shape.size, world[:3, :3], axis=2))
             if -low > deepest:
                 deepest, which = -low, link
     return deepest, which
