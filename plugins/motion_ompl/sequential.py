@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import itertools
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -356,14 +356,11 @@ class SequentialPlanner:
 
     def _exit_pose(self, arm: int, q: Array, moves: list[Array], contacts: _Contacts
                    ) -> Array | None:
-        """The first of :meth:`_free_pose`'s poses that a straight move from ``q`` reaches
+        """The first of :meth:`_free_poses` that a straight move from ``q`` reaches
         with the skill's contacts allowed (a brick below may block the way down, not the way
         back); the first free pose where none does, so the move's failure says what blocks."""
         first = None
-        for move in moves:
-            moved = self._moved(arm, q, move)
-            if moved is None or not self.world.valid(arm, moved):
-                continue
+        for moved in self._free_poses(arm, q, moves):
             first = moved if first is None else first
             self._scene(arm, contacts)
             reached, _ = self.world.valid_motion(arm, q, moved)
@@ -378,11 +375,15 @@ class SequentialPlanner:
     def _free_pose(self, arm: int, q: Array, moves: list[Array]) -> Array | None:
         """The first configuration with the tool moved by one of ``moves`` (world metres,
         orientation kept; inverse kinematics nearest ``q``) that keeps the margins."""
+        return next(self._free_poses(arm, q, moves), None)
+
+    def _free_poses(self, arm: int, q: Array, moves: list[Array]) -> Iterator[Array]:
+        """The configurations with the tool moved by each of ``moves`` in turn that keep
+        the margins in the current scene (worked out one at a time, as they are asked for)."""
         for move in moves:
             moved = self._moved(arm, q, move)
             if moved is not None and self.world.valid(arm, moved):
-                return moved
-        return None
+                yield moved
 
     def _moved(self, arm: int, q: Array, move: Array) -> Array | None:
         """The configuration with the tool moved by ``move`` (world metres, orientation kept;
