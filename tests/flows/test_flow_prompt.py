@@ -56,7 +56,9 @@ def test_default_run_folder_holds_everything_and_a_rerun_is_all_cache_hits(
 def test_a_changed_config_recomputes(prefect_harness, tmp_path: Path):
     from p2p_flows.prompt_flow import prompt_to_product
 
-    config = load_config(None, overrides=["run.heads=2", "run.seed=11"]).model_dump(mode="json")
+    # the cache keys are the same for every stage: the chain may stop after the allocation
+    config = load_config(None, overrides=["run.heads=2", "run.seed=11", "motion_planner=null"]
+                         ).model_dump(mode="json")
     first = prompt_to_product(prompt="a mug", config=config, run_dir=str(tmp_path / "a"),
                               return_state=True)
     config["run"]["seed"] = 12

@@ -17,7 +17,9 @@ from p2p_test_support import REPO, task_states
 
 pytestmark = pytest.mark.slow
 
-OVERRIDES = ["--set", "run.heads=2", "--set", "sequencer.params.time_budget_s=20"]
+# The kill lands in the sequence search; the stages after the allocation add nothing here.
+OVERRIDES = ["--set", "run.heads=2", "--set", "sequencer.params.time_budget_s=20",
+             "--set", "motion_planner=null"]
 
 
 def p2p(*args: str, env: dict[str, str]) -> subprocess.Popen[str]:

@@ -15,8 +15,10 @@ pytestmark = pytest.mark.slow
 def test_the_flow_runs_on_another_task_runner(kind, prefect_api_url, tmp_path):
     from p2p_flows.prompt_flow import prompt_to_product
 
+    # the runner serves the parallel heads; motion planning would only add time here
     config = load_config(None, overrides=["run.heads=2", f"run.task_runner.kind={kind}",
-                                          "run.task_runner.max_workers=2"])
+                                          "run.task_runner.max_workers=2",
+                                          "motion_planner=null"])
     flow = prompt_to_product.with_options(task_runner=make_task_runner(config.run.task_runner))
     summary = flow(prompt="a small bed", config=config.model_dump(mode="json"),
                    run_dir=str(tmp_path / kind))

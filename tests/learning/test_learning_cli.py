@@ -27,10 +27,13 @@ CORRUPT = [
 # Small objects whose designs sequence and allocate quickly (seconds per candidate).
 EVAL_PROMPTS = ["a small mug", "a small bottle", "a small cup", "a small jar", "a small car",
                 "a small pot", "a small vase", "a small table", "a small tower", "a small bowl"]
+# Robot-buildable needs a sequence, an allocation and motions; the chain stops before the
+# TPG and the twin (each has its own acceptance tests), which would add minutes here.
 FAST_STAGES = {
     "renderer": None,
     "sequencer": {"name": "disassembly", "params": {"time_budget_s": 1}},
     "allocator": {"name": "milp", "params": {"ik_seeds": 2, "time_limit_s": 2}},
+    "scheduler": None,
 }
 
 
