@@ -91,7 +91,8 @@ class P2PConfig(_Strict):
     stability: PluginChoice | None = _default("piqp")
     sequencer: PluginChoice | None = Field(
         default_factory=lambda: PluginChoice(name="disassembly", params={
-            "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7})
+            "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7,
+            "top_hold_min_distance_studs": 16.0})
     )
     # The supply follows the cell's mode (auto: single bricks, stations for long sequences
     # or where single bricks do not fit; docs/workcell.md).

@@ -108,6 +108,8 @@ class SkillFailure(_Part):
     skill: int = Field(description="SkillCall id of the task plan")
     status: MotionStatus
     message: str
+    blocked_by: int | None = Field(
+        default=None, description="the other arm (index), where it alone was in the way")
 
 
 class MotionPlan(Artifact):

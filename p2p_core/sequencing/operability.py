@@ -203,11 +203,14 @@ def support_candidates(
        where the unloaded end would peel off);
     5. and 6. the same pushes and holds on every other brick of the region.
 
-    Holds from the top never sit on the pressed brick: its tool is there.
+    Holds from the top never sit on the pressed brick: its tool is there. Beside a press
+    from the top they keep ``rel.top_hold_min_studs`` from the press centre.
     """
     own = set(rel.footprint[index])
     groups: list[list[tuple[tuple[float, ...], SupportPillar]]] = [[], [], [], [], [], []]
     centre = press.centre
+    # _dist is squared
+    top_room = rel.top_hold_min_studs ** 2 if press.side == "top" else 0.0
     for other in bits(region):
         weak = bool(failing >> other & 1)
         overhang = _overhang(rel, other, present)
@@ -218,7 +221,7 @@ def support_candidates(
                     group = (0 if other == index else 1 if (i, j) in own
                              else 2 if weak else 4)
                     groups[group].append(((distance, i, j), below))
-            if (i, j) in own or not _rests(rel, other, i, j, present):
+            if (i, j) in own or distance < top_room or not _rests(rel, other, i, j, present):
                 continue
             above = top_support(rel, i, j, present)
             if above is not None and held_brick(rel, above) == other:

@@ -73,6 +73,9 @@ class Relations:
     # lowest layer whose underside a support arm can push up under (the tool and its sensor
     # must fit between the plate and the brick); 0 accepts any layer
     support_min_layer: int = 0
+    # how far (studs, press centre to cell centre) a hold from the top must stay from a
+    # press from the top: both tools come down, and their force sensors are wide; 0: any
+    top_hold_min_studs: float = 0.0
 
     @property
     def all(self) -> int:
@@ -103,7 +106,7 @@ class ToolSide:
 
 def build_relations(
     design: BrickDesign, clearance: int = 1, support_min_layer: int = 0,
-    tool_side: ToolSide = ToolSide(),
+    tool_side: ToolSide = ToolSide(), top_hold_min_studs: float = 0.0,
 ) -> Relations:
     bricks = design.bricks
     n = len(bricks)
@@ -155,6 +158,7 @@ def build_relations(
         beside_above=beside_above,
         clearance=clearance,
         support_min_layer=support_min_layer,
+        top_hold_min_studs=top_hold_min_studs,
         column_owners=tuple(column_owners),
         solid_below=tuple(solid_below),
         top_down=tuple(sorted(range(n), key=lambda k: -bricks[k].z)),

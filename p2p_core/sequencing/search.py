@@ -59,6 +59,7 @@ class SearchSettings:
     press_mass_kg: float = 2.2
     place_up_clearance_layers: int = 1
     support_from_below_min_layer: int = 0
+    top_hold_min_distance_studs: float = 0.0
     # False: no step is proven by the column argument, every structure and press goes to
     # the force model whole (the benchmark's baseline).
     column_argument: bool = True
@@ -169,6 +170,7 @@ class DisassemblySearch:
         self.rel: Relations = build_relations(
             design, self.settings.place_up_clearance_layers,
             self.settings.support_from_below_min_layer, self.settings.tool_side,
+            self.settings.top_hold_min_distance_studs,
         )
         self.evaluator = Evaluator(design, checker)
         self.static = StaticJudge(self.rel, self.evaluator, self.settings.column_argument)

@@ -94,9 +94,11 @@ class Settings:
 
 
 class PlanFailure(Exception):
-    def __init__(self, status: MotionStatus, reason: str):
+    """``blocked_by``: the other arm, where it alone is in the way."""
+
+    def __init__(self, status: MotionStatus, reason: str, blocked_by: int | None = None):
         super().__init__(reason)
-        self.status, self.reason = status, reason
+        self.status, self.reason, self.blocked_by = status, reason, blocked_by
 
 
 @dataclass(frozen=True)
@@ -199,7 +201,7 @@ class SequentialPlanner:
                    f"{'/' + call.role if call.role else ''}, arm {arm}): "
                    f"{failure.status}: {failure.reason}")
         return SkillFailure(step=call.step, skill=call.id, status=failure.status,
-                            message=message)
+                            message=message, blocked_by=failure.blocked_by)
 
     def _as_if_done(self, call: SkillCall) -> bool:
         """Leave the arm and the scene as the failed skill would have (its last waypoint,
@@ -531,6 +533,14 @@ class SequentialPlanner:
         found = describe(arm, q) if describe is not None else []
         return f" (too close: {', '.join(found[:4])})" if found else ""
 
+    def _blocked(self, status: MotionStatus, reason: str, arm: int, q: Array) -> PlanFailure:
+        """A collision failure at ``q``, naming what is too close, and the other arm where
+        nothing else is (the allocation can then change what that arm does meanwhile)."""
+        only_arm = None
+        if self.n_arms == 2 and bool(self.world.valid_many(arm, q[None], others=False)[0]):
+            only_arm = 1 - arm
+        return PlanFailure(status, reason + self._obstacles(arm, q), only_arm)
+
     def _dwell(self, call: SkillCall, duration: float, message: str = "") -> None:
         if duration <= 0 or self.settings.probe:
             return
@@ -574,11 +584,11 @@ class SequentialPlanner:
             return
         world = self.world
         if not world.valid(arm, goal):
-            raise PlanFailure("invalid_goal", f"waypoint {goal_name} is in collision"
-                              f"{self._obstacles(arm, goal)}")
+            raise self._blocked("invalid_goal", f"waypoint {goal_name} is in collision",
+                                arm, goal)
         if not world.valid(arm, start):
-            raise PlanFailure("invalid_start", "the arm's current configuration is in "
-                              f"collision{self._obstacles(arm, start)}")
+            raise self._blocked("invalid_start", "the arm's current configuration is in "
+                                "collision", arm, start)
         if self.settings.probe:
             self.q[arm] = goal
             return
@@ -654,13 +664,13 @@ class SequentialPlanner:
         self._scene(arm, contacts)
         world = self.world
         if not world.valid(arm, goal):
-            raise PlanFailure("invalid_goal", f"waypoint {goal_name} is in collision"
-                              f"{self._obstacles(arm, goal)}")
+            raise self._blocked("invalid_goal", f"waypoint {goal_name} is in collision",
+                                arm, goal)
         ok, fraction = world.valid_motion(arm, start, goal)
         if not ok:
             where = start + fraction * (goal - start)
-            raise PlanFailure("failed", f"the straight move {start_name} -> {goal_name} is "
-                              f"blocked at {fraction:.0%}{self._obstacles(arm, where)}")
+            raise self._blocked("failed", f"the straight move {start_name} -> {goal_name} "
+                                f"is blocked at {fraction:.0%}", arm, where)
         self.q[arm] = goal
         events = tuple(event(arm, goal)) if event is not None else ()
         if event is not None:

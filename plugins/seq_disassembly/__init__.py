@@ -61,6 +61,11 @@ class DisassemblyParams(BaseModel):
         default=0, ge=0, le=64,
         description="lowest layer a support arm may push up under (0: any); the GP4 cell's "
                     "tool and sensor need about 7 layers between the plate and the brick")
+    top_hold_min_distance_studs: float = Field(
+        default=0.0, ge=0.0, le=1000.0,
+        description="how far a hold from the top stays from a press from the top, press "
+                    "centre to held cell, in studs (0: any); the GP4 cell's sensors are "
+                    "116 mm across, so its two tools side by side need about 16 studs")
 
 
 class DisassemblySequencer:
@@ -79,6 +84,7 @@ class DisassemblySequencer:
             press_mass_kg=p.press_mass_kg,
             place_up_clearance_layers=p.place_up_clearance_layers,
             support_from_below_min_layer=p.support_from_below_min_layer,
+            top_hold_min_distance_studs=p.top_hold_min_distance_studs,
             give_up_after=p.give_up_after, small_press=p.small_press,
             tool_side=ToolSide(p.tool_side_studs, p.tool_side_layers),
             press_options=p.press_options,

@@ -31,7 +31,8 @@ EVAL_PROMPTS = ["a small mug", "a small bottle", "a small cup", "a small jar", "
 # TPG and the twin (each has its own acceptance tests), which would add minutes here.
 FAST_STAGES = {
     "renderer": None,
-    "sequencer": {"name": "disassembly", "params": {"time_budget_s": 1}},
+    "sequencer": {"name": "disassembly", "params": {"time_budget_s": 1,
+                                                    "top_hold_min_distance_studs": 16}},
     "allocator": {"name": "milp", "params": {"ik_seeds": 2, "time_limit_s": 2}},
     "scheduler": None,
 }

@@ -7,6 +7,7 @@ import pytest
 from apexmr_sequences import apexmr_sequence
 
 from p2p_core.artifacts import MotionPlan, TaskPlan
+from p2p_core.artifacts.motion import SkillFailure
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.formats import load_design
 from p2p_core.robotics.allocation import AllocationOptions, allocate, check_plan
@@ -42,6 +43,31 @@ def test_a_failed_support_is_handed_to_the_other_arm(faucet, cell) -> None:  # t
     moved = next(s for s in again.steps if s.step == choice.step)
     assert (moved.support_arm, moved.support_grasp) != (step.support_arm, step.support_grasp)
     assert check_plan(again, design, sequence, cell) == []
+
+
+def test_a_place_blocked_by_the_supporting_arm_moves_that_support_first(faucet) -> None:  # type: ignore[no-untyped-def]
+    _, _, plan = faucet
+    supported = next(s for s in plan.steps if s.support_arm is not None)
+    place = next(c for c in plan.skills if c.step == supported.step
+                 and c.skill in ("place_down", "place_up"))
+    failure = SkillFailure(step=place.step, skill=place.id, status="invalid_goal",
+                           message="waypoint approach is in collision (too close: arm r2)",
+                           blocked_by=supported.support_arm)
+    motion = MotionPlan(found=False, failed_step=place.step, failed_skill=place.id,
+                        failed_status="invalid_goal", failure=failure.message,
+                        failures=(failure,))
+    choice = avoided_choice(plan, motion)
+    assert choice is not None and choice.kind == "support"
+    assert (choice.arm, choice.step, choice.grasp) == (
+        supported.support_arm, supported.step, supported.support_grasp)
+    # once that support is left out, the place itself is next
+    again = avoided_choice(plan.model_copy(update={"avoided": (choice,)}), motion)
+    assert again is not None and again.kind == "place" and again.arm == place.arm
+    # blocked by something else: the place, as before
+    alone = motion.model_copy(update={"failures": (failure.model_copy(
+        update={"blocked_by": None}),)})
+    other = avoided_choice(plan, alone)
+    assert other is not None and other.kind == "place"
 
 
 def test_a_step_with_no_choice_left_is_infeasible_and_says_why(faucet, cell) -> None:  # type: ignore[no-untyped-def]

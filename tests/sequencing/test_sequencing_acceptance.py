@@ -126,3 +126,31 @@ def test_a_brick_held_by_one_stud_is_named_and_the_small_press_builds_it() -> No
     assert any(s.press_h * s.press_w == 1 and s.skill == "place_down" for s in small.steps)
     report = replay_sequence(design, small, piqp())
     assert report.ok, report.summary()
+
+
+def _top_holds_beside_top_presses(sequence: AssemblySequence) -> list[float]:
+    """Press centre to held cell centre, in studs, of every hold from the top beside a press
+    from the top."""
+    found = []
+    for step in sequence.steps:
+        if step.support is None or step.support.kind != "top" or step.skill != "place_down":
+            continue
+        cx, cy = step.press_x + step.press_h / 2, step.press_y + step.press_w / 2
+        found.append(((step.support.x + 0.5 - cx) ** 2 + (step.support.y + 0.5 - cy) ** 2)
+                     ** 0.5)
+    return found
+
+
+@pytest.mark.slow
+def test_holds_from_the_top_keep_the_distance_two_tools_need() -> None:
+    design = load_design(structure_path("brickgpt_demo_train")).design
+    cell = {"time_budget_s": 120, "small_press": True, "support_from_below_min_layer": 7}
+    near = sequence_design(design, piqp(), seed=0, settings=SearchSettings(**cell))
+    assert near.found and min(_top_holds_beside_top_presses(near)) < 5
+    apart = sequence_design(design, piqp(), seed=0, settings=SearchSettings(
+        **cell, top_hold_min_distance_studs=5))
+    assert apart.found, apart.reason
+    distances = _top_holds_beside_top_presses(apart)
+    assert distances and min(distances) >= 5
+    report = replay_sequence(design, apart, piqp())
+    assert report.ok, report.summary()

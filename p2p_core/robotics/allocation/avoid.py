@@ -28,7 +28,10 @@ def avoided_choice(plan: TaskPlan, motion: MotionPlan,
     when it was avoided before (``already`` or ``plan.avoided``: the allocator ignored it)."""
     if motion.found or motion.failed_skill is None:
         return None
-    return _avoidable(plan, motion.failed_skill, motion.failure, (*already, *plan.avoided))
+    blocked_by = next((f.blocked_by for f in motion.failures
+                       if f.skill == motion.failed_skill), None)
+    return _avoidable(plan, motion.failed_skill, motion.failure, (*already, *plan.avoided),
+                      blocked_by)
 
 
 def avoided_choices(plan: TaskPlan, motion: MotionPlan,
@@ -41,21 +44,34 @@ def avoided_choices(plan: TaskPlan, motion: MotionPlan,
     found = [first]
     for failure in motion.failures:
         choice = _avoidable(plan, failure.skill, failure.message,
-                            (*already, *plan.avoided, *found))
+                            (*already, *plan.avoided, *found), failure.blocked_by)
         if choice is not None:
             found.append(choice)
     return found
 
 
-def _avoidable(plan: TaskPlan, skill: int, reason: str, before: tuple[AvoidedChoice, ...]
-               ) -> AvoidedChoice | None:
+def _avoidable(plan: TaskPlan, skill: int, reason: str, before: tuple[AvoidedChoice, ...],
+               blocked_by: int | None = None) -> AvoidedChoice | None:
+    """The choice to leave out for a failure on ``skill``: the other arm's support of the
+    same step where that arm alone was in the way of a place (its hold decides where it
+    stands, and another side of it may leave room), else the choice behind the skill."""
     call = next((c for c in plan.skills if c.id == skill), None)
     if call is None:
         return None
-    choice = _choice_of(call, plan)
-    if choice is None or choice in {_unreasoned(a) for a in before}:
-        return None
-    return choice.model_copy(update={"reason": reason})
+    done = {_unreasoned(a) for a in before}
+    options = [_choice_of(call, plan)]
+    if blocked_by is not None and call.skill in ("place_down", "place_up"):
+        options.insert(0, _support_of(plan, call.step, blocked_by))
+    for choice in options:
+        if choice is not None and choice not in done:
+            return choice.model_copy(update={"reason": reason})
+    return None
+
+
+def _support_of(plan: TaskPlan, step: int, arm: int) -> AvoidedChoice | None:
+    support = next((c for c in plan.skills if c.step == step and c.arm == arm
+                    and c.skill in ("support_bottom", "support_top")), None)
+    return _choice_of(support, plan) if support is not None else None
 
 
 def _unreasoned(choice: AvoidedChoice) -> AvoidedChoice:
