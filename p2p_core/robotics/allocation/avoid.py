@@ -69,9 +69,12 @@ def _avoidable(plan: TaskPlan, skill: int, reason: str, before: tuple[AvoidedCho
 
 
 def _support_of(plan: TaskPlan, step: int, arm: int) -> AvoidedChoice | None:
-    support = next((c for c in plan.skills if c.step == step and c.arm == arm
-                    and c.skill in ("support_bottom", "support_top")), None)
-    return _choice_of(support, plan) if support is not None else None
+    """``arm``'s hold of ``step`` as the step records it (also a hold kept from the step
+    before, which has no support call of its own)."""
+    record = next((s for s in plan.steps if s.step == step), None)
+    if record is None or record.support_arm != arm:
+        return None
+    return AvoidedChoice(kind="support", step=step, arm=arm, grasp=record.support_grasp)
 
 
 def _unreasoned(choice: AvoidedChoice) -> AvoidedChoice:
