@@ -301,7 +301,7 @@ class SequentialPlanner:
             stack = np.stack(qs)
             if self.world.valid_many(arm, stack).all():
                 continue
-            if not self.world.valid_many(arm, stack, others=False).all():
+            if not self._clear_but_for_arms(arm, stack):
                 continue  # something else is in the way: the skill's own checks say what
             self._transit(previous, home, "home", frozenset(), message="makes way for "
                           f"skill {call.id} of arm {self.plan.arms[arm]}")
@@ -536,10 +536,14 @@ class SequentialPlanner:
     def _blocked(self, status: MotionStatus, reason: str, arm: int, q: Array) -> PlanFailure:
         """A collision failure at ``q``, naming what is too close, and the other arm where
         nothing else is (the allocation can then change what that arm does meanwhile)."""
-        only_arm = None
-        if self.n_arms == 2 and bool(self.world.valid_many(arm, q[None], others=False)[0]):
-            only_arm = 1 - arm
+        only_arm = 1 - arm if self.n_arms == 2 and self._clear_but_for_arms(arm, q[None]) \
+            else None
         return PlanFailure(status, reason + self._obstacles(arm, q), only_arm)
+
+    def _clear_but_for_arms(self, arm: int, qs: Array) -> bool:
+        """Whether every configuration ``qs (k, n)`` keeps the margins from all but the
+        other arms."""
+        return bool(self.world.valid_many(arm, qs, others=False).all())
 
     def _dwell(self, call: SkillCall, duration: float, message: str = "") -> None:
         if duration <= 0 or self.settings.probe:
