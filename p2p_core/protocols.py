@@ -186,7 +186,8 @@ class CollisionWorld(Protocol):
     arms at the scene's ``arm_q``. ``valid_motion``: the straight joint-space motion keeps
     them at every sample ``resolution_m`` apart (displacement of any point), so the whole
     motion keeps at least the margin less half the resolution (``others=False``: against
-    the scene only). ``valid_pairs(qa, qb)``: arms
+    the scene only); ``valid_edge`` gives the same answer without locating the first invalid
+    sample (what a planner's edge check needs). ``valid_pairs(qa, qb)``: arms
     0 and 1 at rows of ``qa``/``qb`` with the scene's held bricks, arm-to-arm only (no scene),
     with ``margin_m`` (default ``arm_margin_m``). ``link_boxes``: conservative axis-aligned
     boxes ``[xmin, ymin, zmin, xmax, ymax, zmax]`` of every collision body of the arm (held
@@ -221,6 +222,11 @@ class CollisionWorld(Protocol):
                      others: bool = True) -> tuple[bool, float]:
         """Whether the straight motion is valid, and the path fraction of the first invalid
         sample (1.0 when valid). ``others=False`` leaves the other arms out."""
+        ...
+
+    def valid_edge(self, arm: int, q0: Joints, q1: Joints, others: bool = True) -> bool:
+        """``valid_motion``'s first value alone: where a planner only needs to know whether
+        an edge is free, the world need not search for its first invalid sample."""
         ...
 
     def valid_pair(self, qa: Joints, qb: Joints,

@@ -132,9 +132,8 @@ def _env_free(plan: MotionPlan, world: CollisionWorld, segments: list[MotionSegm
     world.set_scene(tracker.scene(q, tool, held))
     trajectory = straight.trajectory
     assert trajectory is not None
-    ok, _ = world.valid_motion(arm, trajectory.positions[0], trajectory.positions[-1],
-                               others=False)
-    return ok
+    return world.valid_edge(arm, trajectory.positions[0], trajectory.positions[-1],
+                            others=False)
 
 
 def _arms_free(world: CollisionWorld, nodes: PlanNodes, edges: list[Edge], index: int,

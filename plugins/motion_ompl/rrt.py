@@ -2,7 +2,7 @@
 
 The state validity checker is the world's ``valid``; the motion validator (a Python
 subclass of ``ob.MotionValidator``) checks each straight edge with the world's
-``valid_motion``, so edges are checked at the world's displacement resolution rather than
+``valid_edge``, so edges are checked at the world's displacement resolution rather than
 at a fraction of the joint-space extent. Seeding: ``ou.RNG.setSeed`` right before the
 planner and its samplers are made, so a fixed seed gives the same tree and path (a query
 that runs into its time limit may still differ between runs). Simplification (same RNG):
@@ -45,8 +45,7 @@ class _EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
     def checkMotion(self, s1: Any, s2: Any, *_: Any) -> bool:
         start = [float(s1[i]) for i in range(self.dof)]
         end = [float(s2[i]) for i in range(self.dof)]
-        valid, _fraction = self.world.valid_motion(self.arm, start, end)
-        return valid
+        return self.world.valid_edge(self.arm, start, end)
 
 
 def plan_rrt(world: CollisionWorld, arm: int, start: Array, goal: Array, *, seed: int,

@@ -365,7 +365,7 @@ class SequentialPlanner:
         for moved in self._free_poses(arm, q, moves):
             first = moved if first is None else first
             self._scene(arm, contacts)
-            reached, _ = self.world.valid_motion(arm, q, moved)
+            reached = self.world.valid_edge(arm, q, moved)
             self._scene(arm, _Contacts(tool=contacts.arms, held=contacts.arms))
             if reached:
                 return moved
@@ -597,8 +597,7 @@ class SequentialPlanner:
             self.q[arm] = goal
             return
         began = time.perf_counter()
-        ok, _ = world.valid_motion(arm, start, goal)
-        if ok:
+        if world.valid_edge(arm, start, goal):
             self.n_straight += 1
             timed = self._time(arm, np.stack([start, goal]))
             self._add(call, "transit", "straight", self._from_timed(arm, timed),
@@ -650,7 +649,7 @@ class SequentialPlanner:
             if any(np.allclose(a, b) for a, b in itertools.pairwise(points)):
                 continue
             if all(world.valid(arm, q) for q in points[1:-1]) and all(
-                    world.valid_motion(arm, a, b)[0] for a, b in itertools.pairwise(points)):
+                    world.valid_edge(arm, a, b) for a, b in itertools.pairwise(points)):
                 return np.stack(points)
         return None
 

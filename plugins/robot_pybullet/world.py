@@ -44,6 +44,15 @@ HELD_REACH_M = 0.08
 COARSE_SAMPLES = 8  # samples of an edge checked before the rest (valid_motion)
 
 
+class _Placements:
+    """Positions and quaternions (as lists, what pybullet takes) of bodies ``(N, B, 4, 4)``,
+    worked out for all of them at once rather than body by body."""
+
+    def __init__(self, poses: Array):
+        self.positions: list[list[list[float]]] = poses[..., :3, 3].tolist()
+        self.quaternions: list[list[list[float]]] = quaternions(poses[..., :3, :3]).tolist()
+
+
 @dataclass
 class _Static:
     key: str
@@ -389,8 +398,13 @@ class PybulletWorld:
                                         pose_b, half_b, limit)
                     flags[n_idx[~close], k_idx[~close]] = False
                 suspect |= flags.any(axis=1)
-            for n in np.flatnonzero(suspect):
-                ok[n] = self._exact_sample(arm, poses[n], int(n), checks)
+            rows = np.flatnonzero(suspect)
+            if rows.size:
+                own = _Placements(poses[rows])
+                partners = {entry[3]: _Placements(entry[4][None]) for entry in checks
+                            if entry[3] is not None and entry[3] >= 0 and entry[4] is not None}
+                for r, n in enumerate(rows):
+                    ok[n] = self._exact_sample(arm, own, r, int(n), checks, partners)
         self.checks += len(qs)
         return ok
 
@@ -403,59 +417,83 @@ class PybulletWorld:
         assert other_poses is not None
         return other_poses[b_idx], self._halves(other)[b_idx]
 
-    def _exact_sample(self, arm: int, poses: Array, n: int,
-                      checks: list[tuple[Array, Array, Array, int | None, Array | None, float]]
-                      ) -> bool:
+    def _exact_sample(self, arm: int, own: _Placements, row: int, n: int,
+                      checks: list[tuple[Array, Array, Array, int | None, Array | None, float]],
+                      partners: dict[int | None, _Placements]) -> bool:
         placed: set[tuple[int, int]] = set()
+        c = self.client
+        reset = pybullet.resetBasePositionAndOrientation
 
-        def ready(which: int, index: int, where: Array) -> int:
+        def ready(which: int, index: int, where: _Placements, at: int) -> int:
             body = self._proxy(which, index)
             if (which, index) not in placed:
-                self._place(body, where)
+                reset(body, where.positions[at][index], where.quaternions[at][index],
+                      physicsClientId=c)
                 placed.add((which, index))
             return body
 
-        c = self.client
-        for flags, a_idx, b_idx, other, other_poses, margin in checks:
+        for flags, a_idx, b_idx, other, _, margin in checks:
             for k in np.flatnonzero(flags[n]):
                 a, b = int(a_idx[k]), int(b_idx[k])
-                body_a = ready(arm, a, poses[a])
+                body_a = ready(arm, a, own, row)
                 if other is None:
                     body_b = self._statics[b].body
                 elif other == -1:
-                    body_b = ready(arm, b, poses[b])
+                    body_b = ready(arm, b, own, row)
                 else:
-                    assert other_poses is not None
-                    body_b = ready(other, b, other_poses[b])
+                    body_b = ready(other, b, partners[other], 0)
                 if pybullet.getClosestPoints(body_a, body_b, margin, physicsClientId=c):
                     return False
         return True
 
     def valid_motion(self, arm: int, q0: Joints, q1: Joints,
                      others: bool = True) -> tuple[bool, float]:
+        s, samples = self._edge_samples(arm, q0, q1)
+        blocked, coarse = self._blocked_sample(arm, samples, others)
+        if blocked is None:
+            return True, 1.0
+        if not coarse:  # every sample before it was checked and valid
+            return False, float(s[blocked])
+        # blocked among the coarse samples: the first blocked one may be any sample before
+        unchecked = np.setdiff1d(np.arange(blocked), self._coarse(len(samples) - 1))
+        ok = self.valid_many(arm, samples[unchecked], others) if unchecked.size else \
+            np.ones(0, dtype=bool)
+        first = int(unchecked[np.argmin(ok)]) if not ok.all() else blocked
+        return False, float(s[first])
+
+    def valid_edge(self, arm: int, q0: Joints, q1: Joints, others: bool = True) -> bool:
+        _, samples = self._edge_samples(arm, q0, q1)
+        return self._blocked_sample(arm, samples, others)[0] is None
+
+    def _edge_samples(self, arm: int, q0: Joints, q1: Joints) -> tuple[Array, Array]:
+        """Path fractions ``(K,)`` and configurations ``(K, n)`` of a straight motion, no
+        point of the arm moving more than ``resolution_m`` between two of them."""
         start, end = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
         length = float(displacement_bound(end - start, self._levers[arm]))
-        count = samples_needed(length, self.resolution_m)
-        s = np.linspace(0.0, 1.0, count + 1)
-        samples = start + s[:, None] * (end - start)
-        # A few samples spread along the edge first: most blocked edges (RRT's extensions,
-        # the simplifier's shortcuts) fail there, before the full check costs anything.
-        coarse = np.unique(np.linspace(0, count, min(count + 1, COARSE_SAMPLES)).round()
-                           ).astype(int)
+        s = np.linspace(0.0, 1.0, samples_needed(length, self.resolution_m) + 1)
+        return s, start + s[:, None] * (end - start)
+
+    @staticmethod
+    def _coarse(count: int) -> Array:
+        result: Array = np.unique(np.linspace(0, count, min(count + 1, COARSE_SAMPLES)).round()
+                                  ).astype(int)
+        return result
+
+    def _blocked_sample(self, arm: int, samples: Array, others: bool) -> tuple[int | None, bool]:
+        """A blocked sample (None when all are valid), and whether it was found among the
+        coarse samples (else it is the first blocked one).
+
+        A few samples spread along the edge go first: most blocked edges (RRT's extensions,
+        the simplifier's shortcuts) fail there, before the full check costs anything."""
+        coarse = self._coarse(len(samples) - 1)
         ok = self.valid_many(arm, samples[coarse], others)
-        if ok.all():
-            rest = np.setdiff1d(np.arange(count + 1), coarse)
-            if rest.size == 0:
-                return True, 1.0
-            ok_rest = self.valid_many(arm, samples[rest], others)
-            if ok_rest.all():
-                return True, 1.0
-            upto = int(rest[np.argmin(ok_rest)])
-        else:
-            upto = int(coarse[np.argmin(ok)])
-        # the first blocked sample: every sample up to the one found blocked
-        ok = self.valid_many(arm, samples[:upto + 1], others)
-        return False, float(s[int(np.argmin(ok))])
+        if not ok.all():
+            return int(coarse[np.argmin(ok)]), True
+        rest = np.setdiff1d(np.arange(len(samples)), coarse)
+        if rest.size == 0:
+            return None, False
+        ok_rest = self.valid_many(arm, samples[rest], others)
+        return (None if ok_rest.all() else int(rest[np.argmin(ok_rest)])), False
 
     def valid_pair(self, qa: Joints, qb: Joints,
                    margin_m: float | None = None) -> bool:

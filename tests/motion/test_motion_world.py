@@ -107,7 +107,7 @@ def test_lever_arms_bound_how_far_any_corner_moves(dq: list[float]) -> None:
 @settings(max_examples=20, deadline=None)
 @given(st.lists(st.floats(-1.5, 1.5), min_size=6, max_size=6),
        st.floats(0.05, 0.3), st.floats(0.05, 0.3))
-def test_a_blocked_straight_move_reports_its_first_blocked_sample(
+def test_a_blocked_straight_move_reports_its_first_blocked_sample_and_edge_check_agrees(
         dq: list[float], wall_x: float, wall_y: float) -> None:
     from p2p_core.motion.timing import displacement_bound, samples_needed
 
@@ -125,3 +125,4 @@ def test_a_blocked_straight_move_reports_its_first_blocked_sample(
     every = world.valid_many(0, start + s[:, None] * (end - start))
     assert ok == bool(every.all())
     assert fraction == (1.0 if ok else float(s[np.argmin(every)]))
+    assert world.valid_edge(0, start, end) == ok
