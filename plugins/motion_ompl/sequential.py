@@ -152,6 +152,9 @@ class SequentialPlanner:
         self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
         self.arm_time = [0.0] * self.n_arms  # each arm's own time in the plan so far
         self.restocked_at: dict[str, float] = {}  # station slot -> its arm's time at restock
+        # (arm, q, move) -> _moved's answer: the same back-offs and exits recur (a support's
+        # way in and out, home's legs), and each costs an inverse-kinematics solve
+        self.moved_cache: dict[tuple[int, bytes, bytes], Array | None] = {}
 
     # -- set-up -------------------------------------------------------------------------------
 
@@ -390,14 +393,15 @@ class SequentialPlanner:
     def _moved(self, arm: int, q: Array, move: Array) -> Array | None:
         """The configuration with the tool moved by ``move`` (world metres, orientation kept;
         inverse kinematics nearest ``q``), or None where there is none."""
-        robot = self.cell.arms[arm]
-        target = robot.fk_world(q)
-        target[:3, 3] += move
-        result = robot.ik_world(target[None], q[None], exhaustive=False)
-        if not bool(result.reachable[0]):
-            return None
-        solution: Array = result.q[0]
-        return solution
+        key = (arm, np.asarray(q, dtype=float).tobytes(), np.asarray(move, dtype=float).tobytes())
+        if key not in self.moved_cache:
+            robot = self.cell.arms[arm]
+            target = robot.fk_world(q)
+            target[:3, 3] += move
+            result = robot.ik_world(target[None], q[None], exhaustive=False)
+            self.moved_cache[key] = result.q[0] if bool(result.reachable[0]) else None
+        found = self.moved_cache[key]
+        return None if found is None else found.copy()
 
     # -- waypoints and contacts ---------------------------------------------------------------
 
