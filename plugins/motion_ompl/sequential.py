@@ -55,6 +55,7 @@ from p2p_core.motion.timing import displacement_bound, samples_needed, thin_samp
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.spatial import Array, pose_errors
+from p2p_plugins.motion_ompl.experience import PathLibrary
 from p2p_plugins.motion_ompl.rrt import plan_rrt
 from p2p_plugins.motion_ompl.timing import (
     Limits,
@@ -145,7 +146,8 @@ class SequentialPlanner:
         self.contact_limits = [self._limits(a, settings.contact_speed_scale)
                                for a in range(self.n_arms)]
         self.queries = 0
-        self.n_planned = self.n_straight = self.n_via = 0
+        self.n_planned = self.n_straight = self.n_via = self.n_reused = 0
+        self.library = PathLibrary()  # this run's planned paths, tried before a new query
         self.began = time.perf_counter()
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
@@ -247,7 +249,7 @@ class SequentialPlanner:
                                         for lim in self.limits),
             acceleration_limits_rad_s2=tuple(tuple(float(v) for v in lim.acceleration)
                                              for lim in self.limits),
-            n_planned=self.n_planned + self.n_via, n_straight=self.n_straight,
+            n_planned=self.n_planned + self.n_via + self.n_reused, n_straight=self.n_straight,
             collision_checks=int(getattr(world, "checks", 0)),
             **failure,
         )
@@ -618,8 +620,23 @@ class SequentialPlanner:
                       "", goal_name, message=message or "via the home configuration")
             self.q[arm] = goal
             return
+        vertices = self.library.reuse(world, arm, start, goal)
+        if vertices is not None:
+            self.n_reused += 1
+            message = message or "through a path planned earlier in this plan"
+        else:
+            vertices = self._planned(arm, start, goal, goal_name)
+        self.library.add(arm, vertices)
+        timed = self._time_checked(arm, vertices, smooth=True)
+        self._add(call, "transit", "exact", self._from_timed(arm, timed), timed.duration,
+                  free, (), len(vertices) - 1, timed.timing,
+                  time.perf_counter() - began, "", goal_name, message)
+        self.q[arm] = goal
+
+    def _planned(self, arm: int, start: Array, goal: Array, goal_name: str) -> Array:
         self.queries += 1
-        result = plan_rrt(world, arm, start, goal, seed=self.seed * 100_003 + self.queries,
+        result = plan_rrt(self.world, arm, start, goal,
+                          seed=self.seed * 100_003 + self.queries,
                           time_limit_s=self.settings.rrt_time_limit_s,
                           range_rad=self.settings.rrt_range_rad,
                           simplify=self.settings.simplify)
@@ -627,11 +644,7 @@ class SequentialPlanner:
             raise PlanFailure(result.status, f"RRT-Connect found no path to waypoint "
                               f"{goal_name} in {result.time_s:.2f} s")
         self.n_planned += 1
-        timed = self._time_checked(arm, result.vertices, smooth=True)
-        self._add(call, "transit", "exact", self._from_timed(arm, timed), timed.duration,
-                  free, (), len(result.vertices) - 1, timed.timing,
-                  time.perf_counter() - began, "", goal_name, message)
-        self.q[arm] = goal
+        return result.vertices
 
     def _via_home(self, arm: int, start: Array, goal: Array) -> Array | None:
         """A path through the home configuration when its straight legs are free, backing

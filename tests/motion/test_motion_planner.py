@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import time
 
 import numpy as np
@@ -117,3 +118,33 @@ def test_rrt_rejects_a_goal_outside_the_joint_limits_at_once() -> None:
     began = time.perf_counter()
     result = plan_rrt(world, 0, start, goal, seed=1, time_limit_s=5.0, range_rad=0.6)
     assert result.status == "invalid_goal" and time.perf_counter() - began < 1.0
+
+
+@pytest.mark.slow
+def test_an_earlier_path_serves_a_nearby_query_both_ways_and_only_while_it_is_free() -> None:
+    from p2p_plugins.motion_ompl.experience import PathLibrary
+
+    world, start, goal = _walled_world()
+    planned = plan_rrt(world, 0, start, goal, seed=7, time_limit_s=10.0, range_rad=0.6)
+    assert planned.status == "exact" and len(planned.vertices) > 2
+    library = PathLibrary()
+    library.add(0, planned.vertices)
+    nearby = goal + np.array([0.0, 0.02, -0.02, 0.0, 0.0, 0.0])
+    assert not world.valid_motion(0, start, nearby)[0]
+    for a, b in ((start, nearby), (nearby, start)):
+        path = library.reuse(world, 0, a, b)
+        assert path is not None
+        assert np.array_equal(path[0], a) and np.array_equal(path[-1], b)
+        assert len(path) <= len(planned.vertices)
+        assert all(world.valid_edge(0, p, q) for p, q in itertools.pairwise(path))
+
+    class Blocked:  # the same world with the old path's interior now taken
+        def __getattr__(self, name: str) -> object:
+            return getattr(world, name)
+
+        def valid(self, arm: int, q: np.ndarray) -> bool:
+            taken = planned.vertices[1:-1]
+            return bool(np.min(np.abs(taken - np.asarray(q)).max(axis=1)) > 1e-9) and \
+                world.valid(arm, q)
+
+    assert library.reuse(Blocked(), 0, start, nearby) is None  # type: ignore[arg-type]
