@@ -134,6 +134,36 @@ def rest_node(nodes: PlanNodes, arm: int, seq_time: float) -> int:
     return int(np.searchsorted(times, seq_time + 1e-9, side="right") - 1)
 
 
+def seen_side_by_side(nodes: PlanNodes, i: int, j: int, u_nodes: Array, v_nodes: Array
+                      ) -> Array:
+    """``(U, V)``: pairs the motion planner already checked together, so no edge is needed.
+
+    While arm ``i`` moved from ``u - 1`` through ``u`` to ``u + 1`` in the sequential plan,
+    arm ``j`` stood still at one node ``r``, and the planner checked that whole motion
+    against it (at its own margin). A node ``v`` where arm ``j`` stands still at ``r``'s
+    configuration, holding the same brick (``v - 1`` is at the same configuration: a
+    dwell, or a wait at the end of a move), is that same pair of bodies whichever contact
+    sets its segment has: the resting arm's were not used by the planner either."""
+    chain_i, chain_j = nodes.arms[i], nodes.arms[j]
+    out = np.zeros((len(u_nodes), len(v_nodes)), dtype=bool)
+    times = chain_i.seq_time
+    rest = np.searchsorted(chain_j.seq_time, times + 1e-9, side="right") - 1  # per i node
+    before = rest[np.maximum(u_nodes - 1, 0)]
+    after = rest[np.minimum(u_nodes + 1, len(chain_i) - 1)]
+    still_rest = (before == rest[u_nodes]) & (after == rest[u_nodes]) & (rest[u_nodes] >= 0)
+    q_j = chain_j.q
+    still_v = (v_nodes >= 1) & np.all(q_j[v_nodes] == q_j[np.maximum(v_nodes - 1, 0)], axis=1)
+    if not still_rest.any() or not still_v.any():
+        return out
+    for r in np.unique(rest[u_nodes][still_rest]):
+        held = chain_j.load[r].held
+        same = still_v & np.all(q_j[v_nodes] == q_j[r], axis=1) & np.array(
+            [chain_j.load[v].held is held for v in v_nodes])
+        rows = still_rest & (rest[u_nodes] == r)
+        out[np.ix_(rows, same)] = True
+    return out
+
+
 def collision_edges(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
                     margin: float, boxes: NodeBoxes, stats: PairStats) -> list[Edge]:
     if len(nodes.arms) != 2:
@@ -179,6 +209,7 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
     if v_idx.size == 0:
         return []
     near = _pairs_near(boxes.boxes[i][u_idx], box_j[v_idx], margin)  # (U, V)
+    near &= ~seen_side_by_side(nodes, i, j, u_idx, v_idx + first)
     stats.candidate_pairs += int(near.sum())
     if not near.any():
         return []

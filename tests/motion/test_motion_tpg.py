@@ -10,8 +10,9 @@ from motion_cases import backend, planned, scheduled, strict_backend
 
 from p2p_core.artifacts import TemporalPlanGraph
 from p2p_core.protocols import PlanScheduler
-from p2p_core.tpg.collisions import _overlap, _pairs_near
+from p2p_core.tpg.collisions import _overlap, _pairs_near, seen_side_by_side
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
+from p2p_core.tpg.nodes import ArmNodes, NodeLoad, PlanNodes
 from p2p_core.tpg.verify import verify_execution
 from p2p_plugins.sched_tpg import TpgParams, TpgScheduler
 
@@ -160,3 +161,27 @@ def test_shortcuts_straighten_detours_on_the_critical_path() -> None:
     assert all(s.pieces == 1 for s in shortened.replaced)
     report = verify_execution(plan, detour, shortened, strict_backend().world(design))
     assert report.ok, report.summary()
+
+
+def _two_arm_nodes(held_at_dwell: object = None) -> PlanNodes:
+    """Arm 0 moves through nodes 1-3 while arm 1 stands at its node 1 (configuration B);
+    arm 1 then dwells at B (node 2) and moves on to C (node 3)."""
+    empty = NodeLoad(None, frozenset(), frozenset())
+    a, b, c = np.zeros(6), np.full(6, 0.1), np.full(6, 0.2)
+    moving = ArmNodes(0, np.stack([a + k for k in range(5)]), np.arange(5), np.zeros(5),
+                      np.zeros(5), np.array([0.0, 1.0, 2.0, 3.0, 6.0]), [empty] * 5)
+    dwell = NodeLoad(held_at_dwell, frozenset({"r1:tool"}), frozenset())  # type: ignore[arg-type]
+    resting = ArmNodes(1, np.stack([a, b, b, c]), np.arange(4), np.zeros(4), np.zeros(4),
+                       np.array([0.0, 0.5, 4.0, 5.0]), [empty, empty, dwell, empty], 5)
+    return PlanNodes([moving, resting], [], np.zeros(0, int), np.zeros(0, int), np.zeros(0), [])
+
+
+def test_a_pair_the_planner_had_side_by_side_needs_no_edge() -> None:
+    nodes = _two_arm_nodes()
+    seen = seen_side_by_side(nodes, 0, 1, np.array([1, 2, 3]), np.array([1, 2, 3]))
+    # only u = 2 moved (from 1 to 3) wholly while arm 1 stood at B, and only v = 2 stands
+    # still at B: v = 1 arrives there moving, v = 3 is elsewhere
+    assert seen.tolist() == [[False, False, False], [False, True, False],
+                             [False, False, False]]
+    other_brick = _two_arm_nodes(held_at_dwell=object())
+    assert not seen_side_by_side(other_brick, 0, 1, np.array([2]), np.array([2])).any()
