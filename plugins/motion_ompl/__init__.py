@@ -21,6 +21,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.errors import StageError
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.cell import Workcell, resolve_cell
+from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.sequential import SequentialPlanner, Settings
 
 
@@ -89,12 +90,15 @@ class RRTConnectPlanner:
                              f"plan is for cell {cell.name!r}", stage="motion",
                              plugin=self.name)
         settings = self.settings()
+        moves: dict[tuple[int, bytes, bytes], Array | None] = {}  # shared: same IK answers
         if self.params.probe_first:
             probe = SequentialPlanner(world, task_plan, design, cell,
-                                      replace(settings, probe=True), seed, self.name).run()
+                                      replace(settings, probe=True), seed, self.name,
+                                      moves).run()
             if not probe.found:
                 return probe.model_copy(update={"time_s": time.perf_counter() - began})
-        planner = SequentialPlanner(world, task_plan, design, cell, settings, seed, self.name)
+        planner = SequentialPlanner(world, task_plan, design, cell, settings, seed, self.name,
+                                    moves)
         result: MotionPlan = planner.run()
         return result.model_copy(update={"time_s": time.perf_counter() - began})
 

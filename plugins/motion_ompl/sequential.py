@@ -129,7 +129,8 @@ class _Trail:
 
 class SequentialPlanner:
     def __init__(self, world: CollisionWorld, plan: TaskPlan, design: BrickDesign,
-                 cell: Workcell, settings: Settings, seed: int, planner_name: str):
+                 cell: Workcell, settings: Settings, seed: int, planner_name: str,
+                 moved_cache: dict[tuple[int, bytes, bytes], Array | None] | None = None):
         self.world, self.plan, self.design, self.cell = world, plan, design, cell
         self.settings, self.seed, self.planner_name = settings, seed, planner_name
         self.n_arms = len(plan.arms)
@@ -155,8 +156,9 @@ class SequentialPlanner:
         self.arm_time = [0.0] * self.n_arms  # each arm's own time in the plan so far
         self.restocked_at: dict[str, float] = {}  # station slot -> its arm's time at restock
         # (arm, q, move) -> _moved's answer: the same back-offs and exits recur (a support's
-        # way in and out, home's legs), and each costs an inverse-kinematics solve
-        self.moved_cache: dict[tuple[int, bytes, bytes], Array | None] = {}
+        # way in and out, home's legs; the probe's again in the plan), and each costs an
+        # inverse-kinematics solve
+        self.moved_cache = {} if moved_cache is None else moved_cache
 
     # -- set-up -------------------------------------------------------------------------------
 
