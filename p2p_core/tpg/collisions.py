@@ -146,21 +146,24 @@ def seen_side_by_side(nodes: PlanNodes, i: int, j: int, u_nodes: Array, v_nodes:
     sets its segment has: the resting arm's were not used by the planner either."""
     chain_i, chain_j = nodes.arms[i], nodes.arms[j]
     out = np.zeros((len(u_nodes), len(v_nodes)), dtype=bool)
-    times = chain_i.seq_time
-    rest = np.searchsorted(chain_j.seq_time, times + 1e-9, side="right") - 1  # per i node
-    before = rest[np.maximum(u_nodes - 1, 0)]
-    after = rest[np.minimum(u_nodes + 1, len(chain_i) - 1)]
-    still_rest = (before == rest[u_nodes]) & (after == rest[u_nodes]) & (rest[u_nodes] >= 0)
     q_j = chain_j.q
     still_v = (v_nodes >= 1) & np.all(q_j[v_nodes] == q_j[np.maximum(v_nodes - 1, 0)], axis=1)
-    if not still_rest.any() or not still_v.any():
+    if not still_v.any():
         return out
-    for r in np.unique(rest[u_nodes][still_rest]):
+
+    def rest(nodes_i: Array) -> Array:  # arm j's node while arm i reached these
+        found: Array = np.searchsorted(chain_j.seq_time, chain_i.seq_time[nodes_i] + 1e-9,
+                                       side="right") - 1
+        return found
+
+    at = rest(u_nodes)
+    still_rest = (rest(np.maximum(u_nodes - 1, 0)) == at) & (at >= 0) & (
+        rest(np.minimum(u_nodes + 1, len(chain_i) - 1)) == at)
+    for r in np.unique(at[still_rest]):
         held = chain_j.load[r].held
         same = still_v & np.all(q_j[v_nodes] == q_j[r], axis=1) & np.array(
             [chain_j.load[v].held is held for v in v_nodes])
-        rows = still_rest & (rest[u_nodes] == r)
-        out[np.ix_(rows, same)] = True
+        out[np.ix_(still_rest & (at == r), same)] = True
     return out
 
 
