@@ -153,6 +153,7 @@ class SequentialPlanner:
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
         self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
+        self.started: dict[int, _Contacts] = {}  # skill -> its contact sets as it began
         self.arm_time = [0.0] * self.n_arms  # each arm's own time in the plan so far
         self.restocked_at: dict[str, float] = {}  # station slot -> its arm's time at restock
         # (arm, q, move) -> _moved's answer: the same back-offs and exits recur (a support's
@@ -220,7 +221,9 @@ class SequentialPlanner:
             qs = self._waypoint_joints(call)
         except PlanFailure:
             return False
-        contacts = self._contacts(call, qs)
+        # the contact sets (and events) the skill started with: once its pick has taken the
+        # slot's brick, contact sets worked out now would have no station refill
+        contacts = self.started.get(call.id) or self._contacts(call, qs)
         names = [w.name for w in call.waypoints]
         self.trails[call.arm] = None
         at = names.index(contacts.event_at) if contacts.event_at in names else len(names) - 1
@@ -277,6 +280,7 @@ class SequentialPlanner:
         names = [w.name for w in call.waypoints]
         qs = self._waypoint_joints(call)
         contacts = self._contacts(call, qs)
+        self.started[call.id] = contacts
         self._retreat(call)
         self._make_way(call, qs, contacts)
         qs, names = self._clear_entry(call, qs, names, contacts)

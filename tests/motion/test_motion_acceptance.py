@@ -52,3 +52,42 @@ def test_the_probe_reports_every_failing_skill_of_a_plan() -> None:
                                                         motion.failure)
     assert len({f.skill for f in motion.failures}) == len(motion.failures)
     assert not motion.segments  # the probe plans no motion
+
+
+class _BlockedOnceHolding:
+    """The world, except that the first straight move of an arm holding a brick is blocked:
+    a pick that fails after its brick is already in the tool."""
+
+    def __init__(self, world: object):
+        self.inner, self.failed = world, False
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self.inner, name)
+
+    def valid_motion(self, arm: int, q0: object, q1: object,
+                     others: bool = True) -> tuple[bool, float]:
+        if not self.failed and self.inner.scene.held[arm] is not None:  # type: ignore[attr-defined]
+            self.failed = True
+            return False, 0.5
+        return self.inner.valid_motion(arm, q0, q1, others)  # type: ignore[attr-defined]
+
+
+def test_the_probe_refills_a_station_whose_pick_failed_after_the_attach() -> None:
+    from p2p_core.config import load_config
+    from p2p_plugins.motion_ompl import RRTConnectPlanner
+
+    design = load_design(structure_path("apexmr_tower")).design
+    stages = Stages(planning_config(load_config(
+        None, overrides=["allocator.params.supply_mode=stations"]), 0))
+    plan = stages.allocate(design, stages.sequence(design))
+    assert plan.feasible, plan.reason
+    picks = sorted((c for c in plan.skills if c.skill == "pick"), key=lambda c: c.id)
+    first = picks[0]
+    assert plan.supply[first.supply].station
+    assert any(c.supply == first.supply for c in picks[1:]), "the slot is picked again"
+    world = _BlockedOnceHolding(stages.plugin("robot").world(design))
+    motion = RRTConnectPlanner().plan(design, plan, world, 0)  # type: ignore[arg-type]
+    # the probe carries on past the failed pick; the later picks of that slot find a brick
+    # there (without the refill the next attach of that slot had no box to take)
+    assert not motion.found
+    assert [(f.skill, f.status) for f in motion.failures] == [(first.id, "failed")]
