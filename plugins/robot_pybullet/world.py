@@ -32,6 +32,7 @@ from p2p_core.robotics.spatial import (
     matrix_to_quaternion,
     pose,
 )
+from p2p_plugins.robot_pybullet.answers import Answers, joints_key
 from p2p_plugins.robot_pybullet.bodies import ArmBodies, obb_overlap, quaternions
 
 AWAY = (0.0, 0.0, -100.0)
@@ -96,6 +97,7 @@ class PybulletWorld:
         self._pose_cache: dict[int, tuple[object, object, tuple[Array, Array]]] = {}
         self._mask_cache: dict[object, tuple[list[Array], dict[tuple[int, int], Array]]] = {}
         self.checks = 0
+        self._answers = Answers()  # repeated valid / valid_motion / valid_edge queries
         self.set_scene(self.scene)
 
     # -- set-up -------------------------------------------------------------------------------
@@ -224,6 +226,7 @@ class PybulletWorld:
                 current.box = box_of_box(box.size, box.pose)
                 current.source, current.pose = box, box.pose
         self.scene = scene
+        self._answers.new_scene()
         self._statics = [*self._fixed, *self._bricks.values()]
         self._static_boxes = np.array([s.box for s in self._statics]).reshape(-1, 6)
         self._static_poses = np.array([s.pose for s in self._statics]).reshape(-1, 4, 4)
@@ -355,7 +358,8 @@ class PybulletWorld:
     # -- CollisionWorld: queries ----------------------------------------------------------------
 
     def valid(self, arm: int, q: Joints) -> bool:
-        return bool(self.valid_many(arm, np.asarray(q, dtype=float)[None])[0])
+        return self._answers.get(self.scene, ("valid", arm, *joints_key(q)), lambda: bool(
+            self.valid_many(arm, np.asarray(q, dtype=float)[None])[0]))
 
     def valid_many(self, arm: int, qs: Array, others: bool = True) -> Array:
         qs = np.atleast_2d(np.asarray(qs, dtype=float))
@@ -448,6 +452,11 @@ class PybulletWorld:
 
     def valid_motion(self, arm: int, q0: Joints, q1: Joints,
                      others: bool = True) -> tuple[bool, float]:
+        return self._answers.get(self.scene, ("motion", arm, others, *joints_key(q0, q1)),
+                                 lambda: self._first_blocked(arm, q0, q1, others))
+
+    def _first_blocked(self, arm: int, q0: Joints, q1: Joints,
+                       others: bool) -> tuple[bool, float]:
         s, samples = self._edge_samples(arm, q0, q1)
         blocked, coarse = self._blocked_sample(arm, samples, others)
         if blocked is None:
@@ -462,8 +471,11 @@ class PybulletWorld:
         return False, float(s[first])
 
     def valid_edge(self, arm: int, q0: Joints, q1: Joints, others: bool = True) -> bool:
-        _, samples = self._edge_samples(arm, q0, q1)
-        return self._blocked_sample(arm, samples, others)[0] is None
+        def free() -> bool:
+            _, samples = self._edge_samples(arm, q0, q1)
+            return self._blocked_sample(arm, samples, others)[0] is None
+
+        return self._answers.get(self.scene, ("edge", arm, others, *joints_key(q0, q1)), free)
 
     def _edge_samples(self, arm: int, q0: Joints, q1: Joints) -> tuple[Array, Array]:
         """Path fractions ``(K,)`` and configurations ``(K, n)`` of a straight motion, no

@@ -126,3 +126,41 @@ def test_a_blocked_straight_move_reports_its_first_blocked_sample_and_edge_check
     assert ok == bool(every.all())
     assert fraction == (1.0 if ok else float(s[np.argmin(every)]))
     assert world.valid_edge(0, start, end) == ok
+
+
+def test_a_scene_with_the_same_content_gets_the_same_answers_and_a_moved_box_new_ones() -> None:
+    from p2p_plugins.robot_pybullet.answers import Answers
+
+    world = _world()
+    answers, asked = Answers(), []
+
+    def compute() -> bool:
+        asked.append(1)
+        return True
+
+    def wall(x: float) -> Box:  # a fresh object each time, as another scene tracker makes
+        return Box("wall", (0.02, 0.02, 0.6), pose(None, [x, 0.1, 0.45]))
+
+    for scene in (_scene(world, boxes=[wall(0.15)]), _scene(world, boxes=[wall(0.15)])):
+        answers.new_scene()
+        answers.get(scene, ("valid", 0), compute)
+    assert len(asked) == 1
+    answers.new_scene()
+    answers.get(_scene(world, boxes=[wall(0.16)]), ("valid", 0), compute)
+    answers.new_scene()
+    answers.get(_scene(world, boxes=[wall(0.15)]), ("valid", 1), compute)  # the other arm
+    assert len(asked) == 3
+
+
+def test_the_world_answers_a_repeated_query_as_it_did_first() -> None:
+    world = _world()
+    wall = Box("wall", (0.02, 0.02, 0.6), pose(None, [0.15, 0.15, 0.45]))
+    world.set_scene(_scene(world, boxes=[wall]))
+    start = np.asarray(world.cell.arms[0].home_q, dtype=float)
+    end = start + np.array([1.2, 0.3, 0.2, 0.0, 0.0, 0.0])
+    first = world.valid_motion(0, start, end), world.valid_edge(0, start, end)
+    assert not first[0][0] and not first[1]
+    world.set_scene(_scene(world, boxes=[Box("wall", wall.size, wall.pose.copy())]))
+    assert (world.valid_motion(0, start, end), world.valid_edge(0, start, end)) == first
+    world.set_scene(_scene(world))  # the wall gone: the answers change with the scene
+    assert world.valid_motion(0, start, end) == (True, 1.0) and world.valid_edge(0, start, end)
