@@ -44,9 +44,11 @@ class PathLibrary:
         None where no earlier path serves (the world's scene must be the query's)."""
         for inner in self.candidates(arm):
             points = [np.asarray(start, dtype=float), *inner, np.asarray(goal, dtype=float)]
-            if not all(world.valid(arm, q) for q in inner):
-                continue
-            if all(world.valid_edge(arm, a, b) for a, b in itertools.pairwise(points)):
+            edges = list(itertools.pairwise(points))
+            # the new ends' edges first: the inner ones were free before, and mostly still are
+            edges = [edges[0], edges[-1], *edges[1:-1]] if len(edges) > 1 else edges
+            if all(world.valid(arm, q) for q in inner) and all(
+                    world.valid_edge(arm, a, b) for a, b in edges):
                 return shortened(world, arm, points)
         return None
 
