@@ -144,4 +144,6 @@ class MotionPlan(Artifact):
     acceleration_limits_rad_s2: tuple[tuple[float, ...], ...] = ()
     n_planned: int = Field(default=0, description="transits that needed RRT-Connect")
     n_straight: int = Field(default=0, description="transits that were straight")
-    collision_checks: int = 0
+    collision_checks: int = Field(
+        default=0, description="configurations the world has checked over its life (repeated "
+        "queries it answers from memory are not counted)")
