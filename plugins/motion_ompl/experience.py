@@ -2,11 +2,11 @@
 
 The free moves that need a planner recur: a support arm goes in under the structure and
 comes back out, step after step, between much the same configurations. A new query first
-tries each earlier path of that arm (newest first, each also reversed) with its ends
-replaced by the query's start and goal; every edge is checked in the current scene with the
-world's ``valid_edge``, so a reused path is as collision-free as a planned one. The path is
-then shortened greedily (from each vertex, straight to the farthest one a free edge
-reaches). On the fish, 15 of 24 queries were served so.
+tries the newest few paths of that arm (newest first, each also reversed) with their ends
+replaced by the query's start and goal; every vertex and edge is checked in the current
+scene (``valid``, ``valid_edge``), so a reused path is as collision-free as a planned one.
+The path is then shortened greedily (from each vertex, straight to the farthest one a free
+edge reaches). On the fish, 11 of its 24 queries are served so.
 """
 
 from __future__ import annotations
