@@ -17,6 +17,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.robotics.allocation import AllocationOptions, allocate
 from p2p_core.robotics.allocation.choices import Penalties
 from p2p_core.robotics.allocation.milp import Weights
+from p2p_core.robotics.allocation.tables import ChainMemo
 from p2p_core.robotics.cell import Workcell, resolve_cell
 from p2p_core.robotics.ik import IKOptions
 
@@ -71,6 +72,8 @@ class MilpAllocator:
     def __init__(self, params: MilpParams | None = None):
         self.params = params or MilpParams()
         self._cell: Workcell | None = None
+        # this allocator's cell's solved chains: a re-allocation asks for the same ones
+        self._chains = ChainMemo()
 
     @property
     def cell(self) -> Workcell:
@@ -95,6 +98,7 @@ class MilpAllocator:
             supply_mode=p.supply_mode,
             allocator=self.name,
             avoid=avoid,
+            chain_memo=self._chains,
         )
 
     def allocate(self, design: BrickDesign, sequence: AssemblySequence,

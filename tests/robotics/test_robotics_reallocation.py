@@ -183,3 +183,20 @@ def test_a_place_up_is_held_over_another_stack_when_its_own_cannot_be_done(cell)
     assert held is not None
     # the support call holds the option's stack, and the independent check agreed
     assert again.checked and check_plan(again, design, sequence, cell) == []
+
+
+def test_a_reallocation_from_remembered_chains_is_the_one_from_scratch(faucet, cell) -> None:  # type: ignore[no-untyped-def]
+    from p2p_core.robotics.allocation.tables import ChainMemo
+
+    design, sequence, plan = faucet
+    choice = avoided_choice(plan, _failed_on(plan, "support_bottom"))
+    assert choice is not None
+    memo = ChainMemo()
+    first = allocate(design, sequence, cell, AllocationOptions(chain_memo=memo))
+    remembered = allocate(design, sequence, cell,
+                          AllocationOptions(chain_memo=memo, avoid=(choice,)))
+    scratch = allocate(design, sequence, cell, AllocationOptions(avoid=(choice,)))
+    timing = {"time_s", "ik_time_s", "solve_time_s"}
+    assert first.model_dump(exclude=timing) == plan.model_dump(exclude=timing)
+    assert remembered.feasible
+    assert remembered.model_dump(exclude=timing) == scratch.model_dump(exclude=timing)

@@ -41,7 +41,7 @@ from p2p_core.robotics.allocation.siting import (
     candidate_offsets,
     screen_nearest,
 )
-from p2p_core.robotics.allocation.tables import ChainTable
+from p2p_core.robotics.allocation.tables import ChainMemo, ChainTable
 from p2p_core.robotics.allocation.variants import choose_variants
 from p2p_core.robotics.cell import SupplyMode, Workcell
 
@@ -65,6 +65,7 @@ class AllocationOptions:
     site: SiteOptions = field(default_factory=SiteOptions)
     allocator: str = "milp"
     avoid: tuple[AvoidedChoice, ...] = ()  # choices motion planning failed on (see .avoid)
+    chain_memo: ChainMemo | None = None  # chains solved before, for this cell (an allocator's)
 
 
 def _base_plan(cell: Workcell, offset: tuple[int, int], options: AllocationOptions,
@@ -170,7 +171,7 @@ def build_targets(design: BrickDesign, sequence: AssemblySequence, cell: Workcel
     """The problem at one offset with the place, support, relay and handover chains solved."""
     weights = None if options.joint_weights is None else np.asarray(options.joint_weights)
     problem = Problem(cell, offset, make_steps(design, sequence, offset, options.match_press),
-                      ChainTable(cell, weights))
+                      ChainTable(cell, weights, options.chain_memo))
     problem.relay_enabled = cell.spec.relay is not None
     problem.placed = placed_boxes(design, sequence, offset, cell.spec.plate)
     request_targets(problem, geometry)

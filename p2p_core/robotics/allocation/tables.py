@@ -27,12 +27,37 @@ class ChainResult:
     failed_waypoint: int
 
 
+class ChainMemo:
+    """Chains solved before, by arm, joint weights and tool poses, for one cell (an allocator
+    keeps one: a re-allocation after a motion failure asks for the same chains again).
+    A chain's solution does not depend on the others solved in its batch."""
+
+    KEPT = 100_000  # chains; all are dropped when full
+
+    def __init__(self) -> None:
+        self._kept: dict[tuple[object, ...], ChainResult] = {}
+
+    def key(self, arm: int, weights: Array | None, poses: Array) -> tuple[object, ...]:
+        return (arm, None if weights is None else np.asarray(weights, dtype=float).tobytes(),
+                np.round(np.asarray(poses, dtype=float), 9).tobytes())
+
+    def get(self, key: tuple[object, ...]) -> ChainResult | None:
+        return self._kept.get(key)
+
+    def put(self, key: tuple[object, ...], result: ChainResult) -> None:
+        if len(self._kept) >= self.KEPT:
+            self._kept.clear()
+        self._kept[key] = result
+
+
 @dataclass
 class ChainTable:
-    """Collects chain requests keyed by ``(arm, key)`` and solves them together."""
+    """Collects chain requests keyed by ``(arm, key)`` and solves them together (chains
+    the ``memo`` already has are taken from it)."""
 
     cell: Workcell
     weights: Array | None = None
+    memo: ChainMemo | None = None
     _requests: dict[tuple[int, Hashable], Array] = field(default_factory=dict)
     _results: dict[tuple[int, Hashable], ChainResult] = field(default_factory=dict)
 
@@ -43,7 +68,8 @@ class ChainTable:
     def solve(self) -> None:
         groups: dict[tuple[int, int], list[tuple[int, Hashable]]] = {}
         for arm_key, poses in self._requests.items():
-            groups.setdefault((arm_key[0], len(poses)), []).append(arm_key)
+            if not self._remembered(arm_key, poses):
+                groups.setdefault((arm_key[0], len(poses)), []).append(arm_key)
         for (arm_index, _), keys in groups.items():
             arm = self.cell.arms[arm_index]
             stacked = np.stack([self._requests[k] for k in keys])
@@ -53,7 +79,18 @@ class ChainTable:
                     bool(solved.ok[row]), float(solved.cost[row]), solved.q[row],
                     stacked[row], int(solved.failure[row]), int(solved.failed_waypoint[row]),
                 )
+                if self.memo is not None:
+                    self.memo.put(self.memo.key(arm_index, self.weights, stacked[row]),
+                                  self._results[key])
         self._requests.clear()
+
+    def _remembered(self, arm_key: tuple[int, Hashable], poses: Array) -> bool:
+        if self.memo is None:
+            return False
+        found = self.memo.get(self.memo.key(arm_key[0], self.weights, poses))
+        if found is not None:
+            self._results[arm_key] = found
+        return found is not None
 
     def alias(self, arm: int, new_key: Hashable, old_key: Hashable) -> None:
         """Make a solved chain available under a second key."""
