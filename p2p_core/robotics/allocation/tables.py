@@ -32,7 +32,7 @@ class ChainMemo:
     keeps one: a re-allocation after a motion failure asks for the same chains again).
     A chain's solution does not depend on the others solved in its batch."""
 
-    KEPT = 100_000  # chains; all are dropped when full
+    KEPT = 20_000  # chains (a design asks for one or two thousand); all dropped when full
 
     def __init__(self) -> None:
         self._kept: dict[tuple[object, ...], ChainResult] = {}
