@@ -28,6 +28,7 @@ from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
 
 WAVES = (1, 3, 12, 48, 1 << 30)  # candidates per node checked in each round
+BOX_GROWTH_M = 1e-6  # float32 rounds coordinates near 1 m by 6e-8 m at most
 
 
 @dataclass
@@ -66,8 +67,17 @@ def node_boxes(world: CollisionWorld, nodes: PlanNodes) -> NodeBoxes:
         stacked[:, :, :3], stacked[:, :, 3:] = -1e3, -1e3 - 1.0  # empty: min > max
         for index, boxes in parts.items():
             stacked[index, :boxes.shape[0]] = boxes
-        out.append(stacked)
+        out.append(_single_precision(stacked))
     return NodeBoxes(out)
+
+
+def _single_precision(boxes: Array) -> Array:
+    """The boxes in float32, each grown by 1 um so that rounding never shrinks one: the
+    broad phase moves half the memory, and it stays conservative (exact checks follow)."""
+    out = boxes.astype(np.float32)
+    out[..., :3] -= np.float32(BOX_GROWTH_M)
+    out[..., 3:] += np.float32(BOX_GROWTH_M)
+    return out
 
 
 def _set_loads(world: CollisionWorld, nodes: PlanNodes, loads: dict[int, NodeLoad]) -> None:

@@ -10,7 +10,7 @@ from motion_cases import backend, planned, scheduled, strict_backend
 
 from p2p_core.artifacts import TemporalPlanGraph
 from p2p_core.protocols import PlanScheduler
-from p2p_core.tpg.collisions import _overlap, _pairs_near, seen_side_by_side
+from p2p_core.tpg.collisions import _overlap, _pairs_near, _single_precision, seen_side_by_side
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
 from p2p_core.tpg.nodes import ArmNodes, NodeLoad, PlanNodes
 from p2p_core.tpg.verify import verify_execution
@@ -185,3 +185,15 @@ def test_a_pair_the_planner_had_side_by_side_needs_no_edge() -> None:
                              [False, False, False]]
     other_brick = _two_arm_nodes(held_at_dwell=object())
     assert not seen_side_by_side(other_brick, 0, 1, np.array([2]), np.array([2])).any()
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**31), scale=st.floats(0.01, 3.0))
+def test_single_precision_boxes_still_contain_their_bodies(seed: int, scale: float) -> None:
+    rng = np.random.default_rng(seed)
+    lo = rng.uniform(-scale, scale, (40, 7, 3))
+    boxes = np.concatenate([lo, lo + rng.uniform(0, 0.3, lo.shape)], axis=-1)
+    small = _single_precision(boxes)
+    assert small.dtype == np.float32
+    assert (small[..., :3].astype(float) <= boxes[..., :3]).all()
+    assert (small[..., 3:].astype(float) >= boxes[..., 3:]).all()
