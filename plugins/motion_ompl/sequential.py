@@ -661,19 +661,22 @@ class SequentialPlanner:
         world = self.world
         if not world.valid(arm, home):
             return None
-        leave, enter = self._backed_off(arm, start), self._backed_off(arm, goal)
-        options: list[list[Array | None]] = [
-            [start, home, goal], [start, leave, home, goal], [start, home, enter, goal],
-            [start, leave, home, enter, goal]]
-        for path in options:
+
+        def free(path: list[Array | None]) -> bool:
             points = [q for q in path if q is not None]
-            if len(points) != len(path):
-                continue
-            if any(np.allclose(a, b) for a, b in itertools.pairwise(points)):
-                continue
-            if all(world.valid(arm, q) for q in points[1:-1]) and all(
-                    world.valid_edge(arm, a, b) for a, b in itertools.pairwise(points)):
-                return np.stack(points)
+            if len(points) != len(path) or any(
+                    np.allclose(a, b) for a, b in itertools.pairwise(points)):
+                return False
+            return all(world.valid(arm, q) for q in points[1:-1]) and all(
+                world.valid_edge(arm, a, b) for a, b in itertools.pairwise(points))
+
+        if free([start, home, goal]):  # before any back-off is worked out (an IK solve each)
+            return np.stack([start, home, goal])
+        leave, enter = self._backed_off(arm, start), self._backed_off(arm, goal)
+        for path in ([start, leave, home, goal], [start, home, enter, goal],
+                     [start, leave, home, enter, goal]):
+            if free(path):
+                return np.stack([q for q in path if q is not None])
         return None
 
     def _backed_off(self, arm: int, q: Array) -> Array | None:
