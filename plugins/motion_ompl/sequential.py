@@ -139,6 +139,9 @@ class SequentialPlanner:
         self.offset = offset
         self.others = [*design_footprints(design, offset), *supply_footprints(plan)]
         self.initial = self._initial_boxes()
+        # a station's slot as laid out: what each restock puts back, whatever the slot holds
+        # now (a pick that failed after its attach still refills it)
+        self.slots = {box.key: box for box in self.initial}
         self.tracker = SceneTracker.start(self.n_arms, self.initial)
         self.targets = [self._design_box(i) for i, b in enumerate(design.bricks) if not b.fixed]
         self.segments: list[MotionSegment] = []
@@ -153,7 +156,6 @@ class SequentialPlanner:
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
         self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
-        self.started: dict[int, _Contacts] = {}  # skill -> its contact sets as it began
         self.arm_time = [0.0] * self.n_arms  # each arm's own time in the plan so far
         self.restocked_at: dict[str, float] = {}  # station slot -> its arm's time at restock
         # (arm, q, move) -> _moved's answer: the same back-offs and exits recur (a support's
@@ -221,9 +223,7 @@ class SequentialPlanner:
             qs = self._waypoint_joints(call)
         except PlanFailure:
             return False
-        # the contact sets (and events) the skill started with: once its pick has taken the
-        # slot's brick, contact sets worked out now would have no station refill
-        contacts = self.started.get(call.id) or self._contacts(call, qs)
+        contacts = self._contacts(call, qs)
         names = [w.name for w in call.waypoints]
         self.trails[call.arm] = None
         at = names.index(contacts.event_at) if contacts.event_at in names else len(names) - 1
@@ -280,7 +280,6 @@ class SequentialPlanner:
         names = [w.name for w in call.waypoints]
         qs = self._waypoint_joints(call)
         contacts = self._contacts(call, qs)
-        self.started[call.id] = contacts
         self._retreat(call)
         self._make_way(call, qs, contacts)
         qs, names = self._clear_entry(call, qs, names, contacts)
@@ -448,7 +447,7 @@ class SequentialPlanner:
                 key = supply_key(self._supply(call))
                 footprint = supply_footprint(self.plan.supply[self._supply(call)])
             new_key = design_key(brick, self.design.bricks[brick])
-            slot = self.tracker.boxes.get(key)
+            slot = self.slots.get(key)
             refill = None
             if role != "relay_pick" and self.plan.supply[self._supply(call)].station and slot:
                 refill = lambda a, q: [self.tracker.restock(a, slot)]  # noqa: E731
