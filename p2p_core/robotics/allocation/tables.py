@@ -67,9 +67,15 @@ class ChainTable:
 
     def solve(self) -> None:
         groups: dict[tuple[int, int], list[tuple[int, Hashable]]] = {}
+        memo_keys: dict[tuple[int, Hashable], tuple[object, ...]] = {}
         for arm_key, poses in self._requests.items():
-            if not self._remembered(arm_key, poses):
-                groups.setdefault((arm_key[0], len(poses)), []).append(arm_key)
+            if self.memo is not None:
+                memo_keys[arm_key] = self.memo.key(arm_key[0], self.weights, poses)
+                found = self.memo.get(memo_keys[arm_key])
+                if found is not None:
+                    self._results[arm_key] = found
+                    continue
+            groups.setdefault((arm_key[0], len(poses)), []).append(arm_key)
         for (arm_index, _), keys in groups.items():
             arm = self.cell.arms[arm_index]
             stacked = np.stack([self._requests[k] for k in keys])
@@ -80,17 +86,8 @@ class ChainTable:
                     stacked[row], int(solved.failure[row]), int(solved.failed_waypoint[row]),
                 )
                 if self.memo is not None:
-                    self.memo.put(self.memo.key(arm_index, self.weights, stacked[row]),
-                                  self._results[key])
+                    self.memo.put(memo_keys[key], self._results[key])
         self._requests.clear()
-
-    def _remembered(self, arm_key: tuple[int, Hashable], poses: Array) -> bool:
-        if self.memo is None:
-            return False
-        found = self.memo.get(self.memo.key(arm_key[0], self.weights, poses))
-        if found is not None:
-            self._results[arm_key] = found
-        return found is not None
 
     def alias(self, arm: int, new_key: Hashable, old_key: Hashable) -> None:
         """Make a solved chain available under a second key."""
