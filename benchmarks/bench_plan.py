@@ -6,7 +6,8 @@
 Per design, the whole plan runs in this process (the CLI's stages and default plugins), and
 every stage is timed in wall-clock and CPU seconds (the machine is shared: CPU time is what
 this process used). Baselines measured in the same run: the sequential plan's makespan (one
-arm moving at a time), the TPG without shortcuts, and the published planning times. Targets:
+arm moving at a time), the TPG without shortcuts or skipped homes ("plain mk"), and the
+published planning times. Targets:
 <= 10 s per full plan and a TPG makespan >= 40 % below the sequential one.
 """
 
@@ -103,7 +104,7 @@ def _plain_tpg(stages: Stages, plan: Any, motion: Any) -> Any:
     from p2p_plugins.sched_tpg import TpgParams, TpgScheduler
 
     world = stages.plugin("robot").world(motion.design)
-    return TpgScheduler(TpgParams(shortcuts=False)).build(plan, motion, world)
+    return TpgScheduler(TpgParams(shortcuts=False, skip_homes=False)).build(plan, motion, world)
 
 
 def _verify(plan: Any, motion: Any, tpg: Any) -> str:
@@ -138,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"p2p plan benchmark: {args.repeats} run(s) per design, medians; "
           "times wall (CPU) in s", flush=True)
     header = (f"{'design':<28}{'found':<7}" + "".join(f"{k:>14}" for k in (*STAGES, "total"))
-              + f"{'published':>10}{'seq mk':>9}{'tpg mk':>9}{'no-sc mk':>9}{'cut':>7}"
+              + f"{'published':>10}{'seq mk':>9}{'tpg mk':>9}{'plain mk':>9}{'cut':>7}"
               f"{'wait r1/r2':>14}{'realloc':>8}  targets")
     print(header)
     failures = []

@@ -8,8 +8,8 @@ of ``src`` has reached ``src``.
 
 Execution: segment ``k`` of the motion plan starts at ``segment_start_s[k]`` and then runs
 its trajectory without stopping (arms wait only where they are at rest, between segments).
-Segments replaced by shortcuts are in ``replaced``; they take the place of the motion plan's
-segments with the same ``index``.
+Segments replaced by shortcuts and skipped home visits are in ``replaced``; they take the
+place of the motion plan's segments with the same ``index``.
 """
 
 from __future__ import annotations
@@ -67,5 +67,11 @@ class TemporalPlanGraph(Artifact):
     pair_checks: int = 0
     shortcuts: int = 0
     shortcut_saved_s: float = 0.0
+    home_visits: int = Field(default=0, description="transits home followed by only dwells "
+                             "and the arm's next transit")
+    homes_skipped: int = Field(default=0, description="home visits the arm goes past, "
+                               "straight to its next skill (their segments are in replaced)")
+    home_skip_saved_s: float = Field(default=0.0, description="busy time the skipped homes "
+                                     "save, both arms together")
     acyclic: bool = True
     critical_path: tuple[int, ...] = Field(default=(), description="node ids, last first")

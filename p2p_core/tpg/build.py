@@ -7,6 +7,9 @@
    transit that brings the arm there, which may run early).
 3. Collision edges between node pairs of the two arms not yet ordered (:mod:`.collisions`).
 4. Transitive reduction and cycle check (:mod:`.graph`).
+   Before the graph is built, home visits the arm does not need are skipped
+   (:mod:`.home_skip`), where the rewritten sequential plan stays valid; a graph with a
+   cycle falls back to the plan as planned.
 5. Shortcuts on the critical path (:mod:`.shortcut`), each kept only when it is
    collision-free and the makespan drops.
 6. Earliest-start schedule (:mod:`.schedule`): makespan against the sequential plan, and
@@ -31,15 +34,17 @@ from p2p_core.artifacts.tpg import TemporalPlanGraph, TPGEdge, TPGNode
 from p2p_core.protocols import CollisionWorld
 from p2p_core.tpg.collisions import PairStats, collision_edges, node_boxes
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
+from p2p_core.tpg.home_skip import HomeSkipOptions, HomeSkips, skip_homes
 from p2p_core.tpg.nodes import PlanNodes, build_nodes
 from p2p_core.tpg.schedule import Schedule, earliest_schedule
-from p2p_core.tpg.shortcut import ShortcutOptions, shortcut_critical
+from p2p_core.tpg.shortcut import ShortcutOptions, ShortcutResult, shortcut_critical
 
 
 @dataclass(frozen=True)
 class TPGOptions:
     clearance_m: float = 0.004
     shortcuts: ShortcutOptions = field(default_factory=ShortcutOptions)
+    home_skips: HomeSkipOptions = field(default_factory=HomeSkipOptions)
     scheduler: str = "tpg"
 
     def margin(self, plan: MotionPlan) -> float:
@@ -121,31 +126,42 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
                                  scheduler=options.scheduler, time_s=time.perf_counter() - began)
     margin = options.margin(plan)
     stats = PairStats()
-    segments = list(plan.segments)
-    graph = _graph(task_plan, plan, segments, world, margin, stats)
+    skips = skip_homes(plan, world, margin, options.home_skips)
+    graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
+    if graph is None and skips.skipped:
+        skips = HomeSkips(list(plan.segments), visits=skips.visits)
+        graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
     if graph is None:
         return TemporalPlanGraph(found=False, reason="the graph has a cycle",
                                  scheduler=options.scheduler, acyclic=False,
                                  makespan_sequential_s=plan.sequential_makespan_s,
                                  time_s=time.perf_counter() - began)
     nodes, edges, n_before, n_task, schedule = graph
-    replaced: dict[int, MotionSegment] = {}
-    saved = 0.0
-    if options.shortcuts.enabled:
-        def rebuild(trial: list[MotionSegment]
-                    ) -> tuple[PlanNodes, list[Edge], Schedule] | None:
-            again = _graph(task_plan, plan, trial, world, margin, stats)
-            return None if again is None else (again[0], again[1], again[4])
-
-        result = shortcut_critical(task_plan, plan, world, margin, options.shortcuts, nodes,
-                                   edges, schedule, critical_path, stats, rebuild)
-        if result is not None:
-            replaced, segments = result.replaced, result.segments
-            nodes, edges, schedule = result.nodes, result.edges, result.schedule
-            saved = result.saved_s
+    replaced: dict[int, MotionSegment] = dict(skips.replaced)
+    result = _shortcuts(task_plan, plan, world, margin, options, stats, nodes, edges,
+                        schedule)
+    if result is not None:
+        replaced.update(result.replaced)
+        nodes, edges, schedule = result.nodes, result.edges, result.schedule
     path = critical_path(nodes, schedule)
-    return _artifact(plan, nodes, edges, schedule, options, margin, stats, n_before, n_task,
-                     replaced, saved, path, time.perf_counter() - began)
+    tpg = _artifact(plan, nodes, edges, schedule, options, margin, stats, n_before, n_task,
+                    replaced, result, path, time.perf_counter() - began)
+    return tpg.model_copy(update={"home_visits": skips.visits, "homes_skipped": skips.skipped,
+                                  "home_skip_saved_s": round(skips.saved_s, 6)})
+
+
+def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, margin: float,
+               options: TPGOptions, stats: PairStats, nodes: PlanNodes, edges: list[Edge],
+               schedule: Schedule) -> ShortcutResult | None:
+    if not options.shortcuts.enabled:
+        return None
+
+    def rebuild(trial: list[MotionSegment]) -> tuple[PlanNodes, list[Edge], Schedule] | None:
+        again = _graph(task_plan, plan, trial, world, margin, stats)
+        return None if again is None else (again[0], again[1], again[4])
+
+    return shortcut_critical(task_plan, plan, world, margin, options.shortcuts, nodes, edges,
+                             schedule, critical_path, stats, rebuild)
 
 
 def _graph(task_plan: TaskPlan, plan: MotionPlan, segments: list[MotionSegment],
@@ -166,7 +182,8 @@ def _graph(task_plan: TaskPlan, plan: MotionPlan, segments: list[MotionSegment],
 
 def _artifact(plan: MotionPlan, nodes: PlanNodes, edges: list[Edge], schedule: Schedule,
               options: TPGOptions, margin: float, stats: PairStats, n_before: int,
-              n_task: int, replaced: dict[int, MotionSegment], saved: float,
+              n_task: int, replaced: dict[int, MotionSegment],
+              shortcuts: ShortcutResult | None,
               path: list[int], elapsed: float) -> TemporalPlanGraph:
     tpg_nodes = []
     for chain in nodes.arms:
@@ -197,5 +214,7 @@ def _artifact(plan: MotionPlan, nodes: PlanNodes, edges: list[Edge], schedule: S
         replaced=tuple(replaced[k] for k in sorted(replaced)), margin_m=margin,
         n_task_edges=n_task, n_collision_edges=n_before - n_task,
         n_edges_before_reduction=n_before, pair_checks=stats.exact_pairs,
-        shortcuts=len(replaced), shortcut_saved_s=saved, critical_path=path_nodes,
+        shortcuts=0 if shortcuts is None else len(shortcuts.replaced),
+        shortcut_saved_s=0.0 if shortcuts is None else shortcuts.saved_s,
+        critical_path=path_nodes,
     )

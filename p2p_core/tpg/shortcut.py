@@ -21,13 +21,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from p2p_core.artifacts.motion import MotionPlan, MotionSegment, Trajectory
+from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
 from p2p_core.motion.scene import SceneTracker, box_from_artifact
-from p2p_core.motion.timing import sample_straight
 from p2p_core.protocols import CollisionWorld
 from p2p_core.tpg.collisions import PairStats, _pairs_near, _set_loads
 from p2p_core.tpg.graph import Edge, latest_predecessors
+from p2p_core.tpg.moves import polyline_segment
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
 from p2p_core.tpg.schedule import Schedule
 
@@ -97,25 +97,13 @@ def _straight(plan: MotionPlan, world: CollisionWorld, segment: MotionSegment,
               options: ShortcutOptions) -> MotionSegment | None:
     trajectory = segment.trajectory
     assert trajectory is not None
-    q0 = np.asarray(trajectory.positions[0])
-    q1 = np.asarray(trajectory.positions[-1])
-    arm = segment.arm
-    velocity = np.asarray(plan.velocity_limits_rad_s[arm])
-    acceleration = np.asarray(plan.acceleration_limits_rad_s2[arm])
-    times, positions = sample_straight(q0, q1, velocity, acceleration, world.lever_arms(arm),
-                                       plan.sample_spacing_m)
-    duration = float(times[-1])
-    if duration >= segment.duration_s - options.min_gain_s:
+    ends = np.asarray([trajectory.positions[0], trajectory.positions[-1]], dtype=float)
+    straight = polyline_segment(plan, world, segment, ends,
+                                f"shortcut of a {segment.pieces}-piece path "
+                                f"({segment.duration_s:.2f} s)")
+    if straight.duration_s >= segment.duration_s - options.min_gain_s:
         return None
-    return segment.model_copy(update={
-        "trajectory": Trajectory(joint_names=trajectory.joint_names,
-                                 times_s=tuple(float(t) for t in np.round(times, 6)),
-                                 positions=tuple(tuple(float(v) for v in row)
-                                                 for row in positions)),
-        "duration_s": float(round(duration, 6)), "pieces": 1, "status": "straight",
-        "timing": "closed_form",
-        "message": f"shortcut of a {segment.pieces}-piece path ({segment.duration_s:.2f} s)",
-    })
+    return straight
 
 
 def _env_free(plan: MotionPlan, world: CollisionWorld, segments: list[MotionSegment],

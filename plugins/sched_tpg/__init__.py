@@ -10,7 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from p2p_core.artifacts import MotionPlan, TaskPlan, TemporalPlanGraph
 from p2p_core.protocols import CollisionWorld
-from p2p_core.tpg import ShortcutOptions, TPGOptions, build_tpg
+from p2p_core.tpg import HomeSkipOptions, ShortcutOptions, TPGOptions, build_tpg
 
 
 class TpgParams(BaseModel):
@@ -23,6 +23,12 @@ class TpgParams(BaseModel):
                             "critical path where that is collision-free and faster")
     shortcut_tries: int = Field(default=20, ge=0, description="critical-path moves tried")
     min_gain_s: float = Field(default=0.05, ge=0, description="smallest makespan gain kept")
+    skip_homes: bool = Field(default=True, description="let an arm go straight to its next "
+                             "skill where its home visit is not needed (the rewritten "
+                             "sequential plan checked against the scene and the other arm)")
+    home_via_fractions: tuple[float, ...] = Field(
+        default=(0.25, 0.5), description="where the straight way is blocked, stop this far "
+        "along the way home first (fractions tried in turn)")
 
 
 class TpgScheduler:
@@ -40,6 +46,9 @@ class TpgScheduler:
             clearance_m=p.clearance_m,
             shortcuts=ShortcutOptions(enabled=p.shortcuts, max_tries=p.shortcut_tries,
                                       min_gain_s=p.min_gain_s),
+            home_skips=HomeSkipOptions(enabled=p.skip_homes,
+                                       via_fractions=p.home_via_fractions,
+                                       min_gain_s=p.min_gain_s),
             scheduler=self.name,
         )
 

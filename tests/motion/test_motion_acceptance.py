@@ -36,6 +36,7 @@ def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) ->
     report = verify_execution(plan, motion, tpg, world, dt_s=0.01)
     assert report.ok, report.summary()
     assert tpg.makespan_tpg_s < motion.sequential_makespan_s
+    assert tpg.homes_skipped > 0  # and the check above holds with them
 
 
 def test_the_probe_reports_every_failing_skill_of_a_plan() -> None:

@@ -88,7 +88,8 @@ def test_two_towers_run_side_by_side() -> None:
     tpg = scheduled("two_towers")
     assert 1.0 - tpg.makespan_tpg_s / tpg.makespan_sequential_s > 0.3
     assert len(tpg.waiting_s) == 2 and all(w >= 0 for w in tpg.waiting_s)
-    assert sum(tpg.busy_s) == pytest.approx(tpg.makespan_sequential_s)
+    assert sum(tpg.busy_s) + tpg.home_skip_saved_s == pytest.approx(
+        tpg.makespan_sequential_s)
     arrivals = {}
     for node in tpg.nodes:
         arrivals.setdefault(node.arm, []).append(node.start_s)
@@ -154,8 +155,10 @@ def test_shortcuts_straighten_detours_on_the_critical_path() -> None:
     design, plan, motion = planned("two_towers")
     world = backend().world(design)
     detour = _detoured(motion, world)
-    plain = TpgScheduler(TpgParams(shortcuts=False)).build(plan, detour, world)
-    shortened = TpgScheduler(TpgParams(shortcut_tries=2)).build(plan, detour, world)
+    plain = TpgScheduler(TpgParams(shortcuts=False, skip_homes=False)).build(plan, detour,
+                                                                             world)
+    shortened = TpgScheduler(TpgParams(shortcut_tries=2, skip_homes=False)).build(
+        plan, detour, world)
     assert shortened.shortcuts > 0 and shortened.shortcut_saved_s > 0
     assert shortened.makespan_tpg_s < plain.makespan_tpg_s
     assert all(s.pieces == 1 for s in shortened.replaced)

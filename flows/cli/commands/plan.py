@@ -160,7 +160,7 @@ def _summary(artifacts: dict[str, Any], times: dict[str, float], reason: str,
         data["busy_s"] = list(tpg.busy_s)
         data["tpg"] = {"nodes": len(tpg.nodes), "task_edges": tpg.n_task_edges,
                        "collision_edges": tpg.n_collision_edges, "shortcuts": tpg.shortcuts,
-                       "margin_m": tpg.margin_m}
+                       "homes_skipped": tpg.homes_skipped, "margin_m": tpg.margin_m}
     if motion is not None:
         data["motion"] = {"found": motion.found, "failure": motion.failure,
                           "failed_step": motion.failed_step,
@@ -186,8 +186,10 @@ def _human(data: dict[str, Any]) -> str:
         waiting = ", ".join(f"{a} {w:.1f} s" for a, w in zip(data.get("arms", []),
                                                               data.get("waiting_s", []),
                                                               strict=False))
+        skipped = data.get("tpg", {}).get("homes_skipped", 0)
         lines.append(f"makespan: sequential {makespan['sequential']:.1f} s, TPG "
-                     f"{makespan['tpg']:.1f} s ({data['makespan_reduction']:.0%} shorter); "
-                     f"waiting {waiting}")
+                     f"{makespan['tpg']:.1f} s ({data['makespan_reduction']:.0%} shorter"
+                     + (f", {skipped} home visits skipped" if skipped else "")
+                     + f"); waiting {waiting}")
     lines.append(f"artifacts: {data['plan_path']}")
     return "\n".join(lines)

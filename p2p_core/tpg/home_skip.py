@@ -1,0 +1,217 @@
+"""Skipped homes: an arm that went home only to set out again for its next skill goes there
+directly.
+
+In the sequential plan every arm goes home after its skill, so that the other arm finds the
+way clear; then, after its perception dwells, it sets out for its next skill. Executed as a
+graph the other arm may not need that room, and the home visit is time on the arm's own
+chain. For each such visit (a transit to ``home``, only dwells after it, then the transit
+into the arm's next skill, none with scene events) the move from where the arm was, ``A``,
+to where its next transit ends, ``P``, replaces the home transit: straight, or where that
+is blocked, through a point of the way home (``via_fractions`` of the way from ``A`` to
+home; the arm stops there). The dwells then happen at ``P``, and the next transit stands
+still for no time.
+
+The rewritten sequential plan must stay valid, since the graph's collision edges rest on it
+(each segment was checked against where the other arm stood while it ran):
+
+1. the new move is free of the scene of that moment (bricks, held brick, contact sets),
+   the other arm left out;
+2. its samples keep the graph's margin from the other arm where it stands then;
+3. at ``P``, the arm keeps the graph's margin from every sample of the other arm's
+   segments until the next transit (with the bricks those hold), and stays free of the
+   scene after each of their scene events.
+
+Samples are at most ``sample_spacing_m`` apart and one arm stands still, so checking them at
+the graph's margin keeps the arms ``margin - sample_spacing_m`` apart (12 mm by default)
+in between, more than the planner's margin. Skips are decided in the sequential order, each
+against the plan with the earlier ones in place.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from p2p_core.artifacts.motion import MotionPlan, MotionSegment
+from p2p_core.motion.scene import Scene, SceneTracker, box_from_artifact
+from p2p_core.protocols import CollisionWorld
+from p2p_core.robotics.spatial import Array
+from p2p_core.tpg.moves import polyline_duration, polyline_segment, resting_segment
+
+
+@dataclass(frozen=True)
+class HomeSkipOptions:
+    enabled: bool = True
+    via_fractions: tuple[float, ...] = (0.25, 0.5)
+    min_gain_s: float = 0.05
+
+
+@dataclass(frozen=True)
+class _Visit:
+    """A home visit: the transit home, the dwells after it, the next skill's transit."""
+
+    home: int
+    dwells: tuple[int, ...]
+    onward: int
+
+
+@dataclass
+class HomeSkips:
+    segments: list[MotionSegment]
+    replaced: dict[int, MotionSegment] = field(default_factory=dict)
+    visits: int = 0
+    skipped: int = 0
+    saved_s: float = 0.0  # the arms' busy time, summed
+
+
+def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
+               options: HomeSkipOptions) -> HomeSkips:
+    segments = list(plan.segments)
+    result = HomeSkips(segments)
+    if not options.enabled or len(plan.arms) != 2:
+        return result
+    visits = {v.home: v for v in _visits(segments)}
+    result.visits = len(visits)
+    tracker = SceneTracker.start(len(plan.arms), [box_from_artifact(b) for b in plan.scene])
+    q = [np.asarray(home, dtype=float) for home in plan.home_q_rad]
+    for index in range(len(segments)):
+        visit = visits.get(index)
+        if visit is not None:
+            skip = _try_skip(plan, world, margin, options, result.segments, visit, tracker, q)
+            if skip is not None:
+                gain = _duration(result.segments, visit) - _duration(skip, visit)
+                for k in (visit.home, *visit.dwells, visit.onward):
+                    result.replaced[k] = skip[k]
+                result.segments = skip
+                result.skipped += 1
+                result.saved_s += gain
+        segment = result.segments[index]
+        for event in segment.events:
+            tracker.apply(event)
+        q[segment.arm] = _last(segment)
+    return result
+
+
+def _visits(segments: list[MotionSegment]) -> list[_Visit]:
+    by_arm: dict[int, list[int]] = {}
+    for index, segment in enumerate(segments):
+        by_arm.setdefault(segment.arm, []).append(index)
+    found = []
+    for chain in by_arm.values():
+        for position, index in enumerate(chain):
+            segment = segments[index]
+            if segment.kind != "transit" or segment.goal != "home" or segment.events:
+                continue
+            after = position + 1
+            while after < len(chain) and segments[chain[after]].kind == "dwell" \
+                    and not segments[chain[after]].events:
+                after += 1
+            if after >= len(chain):
+                continue
+            onward = segments[chain[after]]
+            if onward.kind == "transit" and onward.goal != "home" and not onward.events:
+                found.append(_Visit(index, tuple(chain[position + 1:after]), chain[after]))
+    return found
+
+
+def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
+              options: HomeSkipOptions, segments: list[MotionSegment], visit: _Visit,
+              tracker: SceneTracker, q: list[Array]) -> list[MotionSegment] | None:
+    home, onward = segments[visit.home], segments[visit.onward]
+    start, way_home, goal = _first(home), _last(home), _last(onward)
+    before = _duration(segments, visit)
+    trial = list(segments)
+    for k in visit.dwells:
+        trial[k] = resting_segment(segments[k], goal, segments[k].duration_s,
+                                   "at the next skill's start: its home visit was skipped")
+    trial[visit.onward] = resting_segment(onward, goal, 0.0, "already here: the way home "
+                                          "was skipped")
+    ways = [np.asarray([start, goal])]
+    ways += [np.asarray([start, start + f * (way_home - start), goal])
+             for f in options.via_fractions]
+    ways = [w for w in ways if polyline_duration(plan, home.arm, w) < before - options.min_gain_s]
+    waiting_checked = False
+    for way in ways:
+        world.set_scene(_loaded(tracker, q, home))
+        if not all(world.valid_edge(home.arm, a, b, others=False)
+                   for a, b in itertools.pairwise(way)):
+            continue
+        if not waiting_checked:  # the same for every way there: checked once
+            if not _stays_clear(world, margin, trial, visit, tracker, q, goal):
+                return None
+            waiting_checked = True
+        moved = polyline_segment(plan, world, home, way,
+                                 "straight to the next skill, home skipped" if len(way) == 2
+                                 else "to the next skill, part of the way home first; home "
+                                 "skipped")
+        if _pairs_clear(world, home.arm, _samples(moved), q[1 - home.arm], margin):
+            trial[visit.home] = moved
+            return trial
+    return None
+
+
+def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment],
+                 visit: _Visit, tracker: SceneTracker, q: list[Array], goal: Array) -> bool:
+    """Rule 3: the arm waiting at ``goal`` while the other arm runs until the next transit."""
+    arm = trial[visit.home].arm
+    other = 1 - arm
+    tracker = tracker.copy()
+    q = [v.copy() for v in q]
+    q[arm] = goal
+    world.set_scene(_loaded(tracker, q, None))
+    if not world.valid_many(arm, goal[None], others=False).all():
+        return False
+    for index in range(visit.home + 1, visit.onward):
+        segment = trial[index]
+        if segment.arm != other:
+            continue
+        world.set_scene(_loaded(tracker, q, segment))
+        samples = _samples(segment)
+        if not _pairs_clear(world, other, samples, goal, margin):
+            return False
+        for event in segment.events:
+            tracker.apply(event)
+        q[other] = samples[-1]
+        if segment.events:
+            world.set_scene(_loaded(tracker, q, None))
+            if not world.valid_many(arm, goal[None], others=False).all():
+                return False
+    return True
+
+
+def _pairs_clear(world: CollisionWorld, arm: int, samples: Array, still: Array,
+                 margin: float) -> bool:
+    others = np.repeat(still[None], len(samples), axis=0)
+    qa, qb = (samples, others) if arm == 0 else (others, samples)
+    return bool(world.valid_pairs(qa, qb, margin).all())
+
+
+def _loaded(tracker: SceneTracker, q: list[Array], segment: MotionSegment | None) -> Scene:
+    """The scene of that moment, with the moving segment's contact sets."""
+    none: frozenset[str] = frozenset()
+    tool, held = [none] * len(q), [none] * len(q)
+    if segment is not None:
+        tool[segment.arm] = frozenset(segment.allowed)
+        held[segment.arm] = frozenset(segment.allowed_held)
+    return tracker.scene([v.tolist() for v in q], tool, held)
+
+
+def _samples(segment: MotionSegment) -> Array:
+    assert segment.trajectory is not None
+    return np.asarray(segment.trajectory.positions, dtype=float)
+
+
+def _first(segment: MotionSegment) -> Array:
+    first: Array = _samples(segment)[0]
+    return first
+
+
+def _last(segment: MotionSegment) -> Array:
+    last: Array = _samples(segment)[-1]
+    return last
+
+
+def _duration(segments: list[MotionSegment], visit: _Visit) -> float:
+    return segments[visit.home].duration_s + segments[visit.onward].duration_s
