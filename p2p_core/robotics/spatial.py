@@ -164,6 +164,37 @@ def boxes_overlap(a: Array, b: Array, margin: float) -> Array:
     return result
 
 
+def near_body_pairs(a: Array, b: Array, margin: float) -> tuple[Array, Array, Array]:
+    """Rows ``p`` and bodies ``ka``, ``kb`` where box ``a[p, ka]`` comes within ``margin``
+    of box ``b[p, kb]`` (``a (N, Ba, 6)``, ``b (N, Bb, 6)``).
+
+    Axis by axis: y and z are compared only for the body pairs that x left close, which on
+    arm-sized boxes is a small fraction of them."""
+    close = ((a[:, :, None, 0] <= b[:, None, :, 3] + margin)
+             & (b[:, None, :, 0] <= a[:, :, None, 3] + margin))
+    p, ka, kb = np.nonzero(close)
+    for axis in (1, 2):
+        keep = ((a[p, ka, axis] <= b[p, kb, axis + 3] + margin)
+                & (b[p, kb, axis] <= a[p, ka, axis + 3] + margin))
+        p, ka, kb = p[keep], ka[keep], kb[keep]
+    return p, ka, kb
+
+
+def unique_rows(values: Array) -> tuple[Array, Array]:
+    """``np.unique(values, axis=0, return_inverse=True)``'s rows and inverse (not sorted
+    alike), by a one-dimensional key: several times faster. Rows that share a key are told
+    apart the slow way."""
+    values = np.asarray(values, dtype=float)
+    weights = 1.0 + np.arange(values.shape[1]) * 0.6180339887
+    _, first, inverse = np.unique(values @ weights, return_index=True, return_inverse=True)
+    unique = values[first]
+    inverse = inverse.reshape(-1)
+    if not np.array_equal(unique[inverse], values):
+        unique, inverse = np.unique(values, axis=0, return_inverse=True)
+        inverse = inverse.reshape(-1)
+    return unique, inverse
+
+
 def box_of_box(size: Sequence[float], pose: Array) -> Array:
     """Axis-aligned box ``(6,)`` around an oriented box of ``size`` centred at ``pose``."""
     half = np.abs(pose[:3, :3]) @ (np.asarray(size) / 2.0)

@@ -23,7 +23,7 @@ import numpy as np
 
 from p2p_core.motion.scene import Held, Scene
 from p2p_core.protocols import CollisionWorld
-from p2p_core.robotics.spatial import Array, boxes_overlap
+from p2p_core.robotics.spatial import Array, boxes_overlap, near_body_pairs
 from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
 
@@ -100,19 +100,11 @@ def _set_loads(world: CollisionWorld, nodes: PlanNodes, loads: dict[int, NodeLoa
 
 
 def _overlap(a: Array, b: Array, margin: float) -> Array:
-    """Any body of ``a (..., Ba, 6)`` within ``margin`` of any body of ``b (..., Bb, 6)``.
-
-    Axis by axis: y and z are compared only for the body pairs that x left close."""
+    """Any body of ``a (..., Ba, 6)`` within ``margin`` of any body of ``b (..., Bb, 6)``."""
     shape = np.broadcast_shapes(a.shape[:-2], b.shape[:-2])
     a = np.broadcast_to(a, (*shape, *a.shape[-2:])).reshape(-1, *a.shape[-2:])
     b = np.broadcast_to(b, (*shape, *b.shape[-2:])).reshape(-1, *b.shape[-2:])
-    close = ((a[:, :, None, 0] <= b[:, None, :, 3] + margin)
-             & (b[:, None, :, 0] <= a[:, :, None, 3] + margin))
-    p, ka, kb = np.nonzero(close)
-    for axis in (1, 2):
-        keep = ((a[p, ka, axis] <= b[p, kb, axis + 3] + margin)
-                & (b[p, kb, axis] <= a[p, ka, axis + 3] + margin))
-        p, ka, kb = p[keep], ka[keep], kb[keep]
+    p, _, _ = near_body_pairs(a, b, margin)
     result = np.zeros(len(a), dtype=bool)
     result[p] = True
     out: Array = result.reshape(shape)

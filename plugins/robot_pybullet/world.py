@@ -30,7 +30,9 @@ from p2p_core.robotics.spatial import (
     box_of_box,
     boxes_overlap,
     matrix_to_quaternion,
+    near_body_pairs,
     pose,
+    unique_rows,
 )
 from p2p_plugins.robot_pybullet.answers import Answers, joints_key
 from p2p_plugins.robot_pybullet.bodies import ArmBodies, obb_overlap, quaternions
@@ -515,19 +517,19 @@ class PybulletWorld:
     def valid_pairs(self, qa: Array, qb: Array, margin_m: float | None = None) -> Array:
         margin = self.arm_margin_m if margin_m is None else margin_m
         qa, qb = np.atleast_2d(qa), np.atleast_2d(qb)
-        unique_a, inverse_a = np.unique(qa, axis=0, return_inverse=True)
-        unique_b, inverse_b = np.unique(qb, axis=0, return_inverse=True)
+        unique_a, inverse_a = unique_rows(qa)
+        unique_b, inverse_b = unique_rows(qb)
         poses_ua, _ = self._posed(0, unique_a)
         poses_ub, _ = self._posed(1, unique_b)
         boxes_ua, boxes_ub = self._boxes(0, poses_ua), self._boxes(1, poses_ub)
-        inverse_a, inverse_b = inverse_a.reshape(-1), inverse_b.reshape(-1)
         poses_a, poses_b = poses_ua[inverse_a], poses_ub[inverse_b]
         boxes_a, boxes_b = boxes_ua[inverse_a], boxes_ub[inverse_b]
         mask = self._cross_masks[(0, 1)]
-        near = boxes_overlap(boxes_a[:, :, None], boxes_b[:, None], margin) & mask[None]
         ok = np.ones(len(qa), dtype=bool)
         c = self.client
-        rows, bodies_a, bodies_b = np.nonzero(near)
+        rows, bodies_a, bodies_b = near_body_pairs(boxes_a, boxes_b, margin)
+        allowed = mask[bodies_a, bodies_b]
+        rows, bodies_a, bodies_b = rows[allowed], bodies_a[allowed], bodies_b[allowed]
         if rows.size:
             close = obb_overlap(poses_a[rows, bodies_a], self._halves(0)[bodies_a],
                                 poses_b[rows, bodies_b], self._halves(1)[bodies_b], margin)

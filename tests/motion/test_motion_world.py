@@ -164,3 +164,40 @@ def test_the_world_answers_a_repeated_query_as_it_did_first() -> None:
     assert (world.valid_motion(0, start, end), world.valid_edge(0, start, end)) == first
     world.set_scene(_scene(world))  # the wall gone: the answers change with the scene
     assert world.valid_motion(0, start, end) == (True, 1.0) and world.valid_edge(0, start, end)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), rows=st.integers(1, 40), distinct=st.integers(1, 8),
+       collide=st.booleans())
+def test_unique_rows_agrees_with_numpy(seed: int, rows: int, distinct: int,
+                                       collide: bool) -> None:
+    from p2p_core.robotics.spatial import unique_rows
+
+    rng = np.random.default_rng(seed)
+    base = rng.uniform(-3, 3, (distinct, 6))
+    if collide and distinct > 1:  # two different rows with the same one-dimensional key
+        weights = 1.0 + np.arange(6) * 0.6180339887
+        base[1] = base[0] + np.array([weights[1], -weights[0], 0, 0, 0, 0]) * 0.01
+    values = base[rng.integers(0, distinct, rows)]
+    unique, inverse = unique_rows(values)
+    assert np.array_equal(unique[inverse], values)
+    assert len(unique) == len(np.unique(values, axis=0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), rows=st.integers(1, 10), bodies=st.integers(1, 5),
+       margin=st.floats(0.0, 0.05))
+def test_near_body_pairs_are_the_overlapping_box_pairs(seed: int, rows: int, bodies: int,
+                                                       margin: float) -> None:
+    from p2p_core.robotics.spatial import boxes_overlap, near_body_pairs
+
+    rng = np.random.default_rng(seed)
+
+    def boxes() -> np.ndarray:
+        lo = rng.uniform(0, 1, (rows, bodies, 3))
+        return np.concatenate([lo, lo + rng.uniform(0, 0.3, (rows, bodies, 3))], axis=-1)
+
+    a, b = boxes(), boxes()
+    expected = np.nonzero(boxes_overlap(a[:, :, None], b[:, None], margin))
+    found = near_body_pairs(a, b, margin)
+    assert [x.tolist() for x in found] == [x.tolist() for x in expected]
