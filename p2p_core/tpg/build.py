@@ -139,7 +139,7 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
     nodes, edges, n_before, n_task, schedule = graph
     replaced: dict[int, MotionSegment] = dict(skips.replaced)
     result = _shortcuts(task_plan, plan, world, margin, options, stats, nodes, edges,
-                        schedule)
+                        schedule, frozenset(skips.replaced))
     if result is not None:
         replaced.update(result.replaced)
         nodes, edges, schedule = result.nodes, result.edges, result.schedule
@@ -152,7 +152,7 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
 
 def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, margin: float,
                options: TPGOptions, stats: PairStats, nodes: PlanNodes, edges: list[Edge],
-               schedule: Schedule) -> ShortcutResult | None:
+               schedule: Schedule, settled: frozenset[int]) -> ShortcutResult | None:
     if not options.shortcuts.enabled:
         return None
 
@@ -161,7 +161,7 @@ def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, mar
         return None if again is None else (again[0], again[1], again[4])
 
     return shortcut_critical(task_plan, plan, world, margin, options.shortcuts, nodes, edges,
-                             schedule, critical_path, stats, rebuild)
+                             schedule, critical_path, stats, rebuild, settled)
 
 
 def _graph(task_plan: TaskPlan, plan: MotionPlan, segments: list[MotionSegment],

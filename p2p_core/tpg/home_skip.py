@@ -154,7 +154,9 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
 
 def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment],
                  visit: _Visit, tracker: SceneTracker, q: list[Array], goal: Array) -> bool:
-    """Rule 3: the arm waiting at ``goal`` while the other arm runs until the next transit."""
+    """Rule 3: the arm waiting at ``goal`` while the other arm runs until the next transit.
+    The other arm's samples go to the world a run at a time: segments with the same contact
+    sets, up to a scene event (which may change what it holds)."""
     arm = trial[visit.home].arm
     other = 1 - arm
     tracker = tracker.copy()
@@ -163,22 +165,34 @@ def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment
     world.set_scene(_loaded(tracker, q, None))
     if not world.valid_many(arm, goal[None], others=False).all():
         return False
-    for index in range(visit.home + 1, visit.onward):
-        segment = trial[index]
+    run: list[MotionSegment] = []
+
+    def run_clear() -> bool:
+        if not run:
+            return True
+        world.set_scene(_loaded(tracker, q, run[0]))
+        samples = np.concatenate([_samples(s) for s in run])
+        run.clear()
+        return _pairs_clear(world, other, samples, goal, margin)
+
+    for segment in (trial[k] for k in range(visit.home + 1, visit.onward)):
         if segment.arm != other:
             continue
-        world.set_scene(_loaded(tracker, q, segment))
-        samples = _samples(segment)
-        if not _pairs_clear(world, other, samples, goal, margin):
+        same_sets = not run or (run[0].allowed, run[0].allowed_held) == (
+            segment.allowed, segment.allowed_held)
+        if not same_sets and not run_clear():
+            return False
+        run.append(segment)
+        if not segment.events:
+            continue
+        if not run_clear():
             return False
         for event in segment.events:
             tracker.apply(event)
-        q[other] = samples[-1]
-        if segment.events:
-            world.set_scene(_loaded(tracker, q, None))
-            if not world.valid_many(arm, goal[None], others=False).all():
-                return False
-    return True
+        world.set_scene(_loaded(tracker, q, None))
+        if not world.valid_many(arm, goal[None], others=False).all():
+            return False
+    return run_clear()
 
 
 def _pairs_clear(world: CollisionWorld, arm: int, samples: Array, still: Array,

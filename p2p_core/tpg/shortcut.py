@@ -56,13 +56,14 @@ def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWor
                       margin: float, options: ShortcutOptions, nodes: PlanNodes,
                       edges: list[Edge], schedule: Schedule,
                       critical: Callable[[PlanNodes, Schedule], list[int]],
-                      stats: PairStats, rebuild: Rebuild | None = None
-                      ) -> ShortcutResult | None:
+                      stats: PairStats, rebuild: Rebuild | None = None,
+                      settled: frozenset[int] = frozenset()) -> ShortcutResult | None:
+    """``settled``: segments not to try (a skipped home's move was tried straight first)."""
     if rebuild is None:
         return None
     segments = list(nodes.segments)
     replaced: dict[int, MotionSegment] = {}
-    tried: set[int] = set()
+    tried: set[int] = set(settled)
     start_makespan = schedule.makespan
     for _ in range(options.max_tries):
         candidates = [s for s in critical(nodes, schedule)
