@@ -7,9 +7,9 @@ graph the other arm may not need that room, and the home visit is time on the ar
 chain. For each such visit (a transit to ``home``, only dwells after it, then the transit
 into the arm's next skill, none with scene events) the move from where the arm was, ``A``,
 to where its next transit ends, ``P``, replaces the home transit: straight, or where that
-is blocked, through a point of the way home (``via_fractions`` of the way from ``A`` to
-home; the arm stops there). The dwells then happen at ``P``, and the next transit stands
-still for no time.
+is blocked, through a point of the way home (``via_fractions`` of the way along the home
+transit's own path, which may go around something; the arm stops there). The dwells then
+happen at ``P``, and the next transit stands still for no time.
 
 The rewritten sequential plan must stay valid, since the graph's collision edges rest on it
 (each segment was checked against where the other arm stood while it ran):
@@ -44,7 +44,7 @@ from p2p_core.tpg.moves import polyline_duration, polyline_segment, resting_segm
 @dataclass(frozen=True)
 class HomeSkipOptions:
     enabled: bool = True
-    via_fractions: tuple[float, ...] = (0.25, 0.5)
+    via_fractions: tuple[float, ...] = (0.25, 0.5, 0.75)
     min_gain_s: float = 0.05
 
 
@@ -120,7 +120,7 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
               options: HomeSkipOptions, segments: list[MotionSegment], visit: _Visit,
               tracker: SceneTracker, q: list[Array]) -> list[MotionSegment] | None:
     home, onward = segments[visit.home], segments[visit.onward]
-    start, way_home, goal = _first(home), _last(home), _last(onward)
+    start, goal = _first(home), _last(onward)
     before = _duration(segments, visit)
     trial = list(segments)
     for k in visit.dwells:
@@ -129,7 +129,7 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
     trial[visit.onward] = resting_segment(onward, goal, 0.0, "already here: the way home "
                                           "was skipped")
     ways = [np.asarray([start, goal])]
-    ways += [np.asarray([start, start + f * (way_home - start), goal])
+    ways += [np.asarray([start, _along(_samples(home), f), goal])
              for f in options.via_fractions]
     ways = [w for w in ways if polyline_duration(plan, home.arm, w) < before - options.min_gain_s]
     waiting_checked = False
@@ -210,6 +210,17 @@ def _loaded(tracker: SceneTracker, q: list[Array], segment: MotionSegment | None
         tool[segment.arm] = frozenset(segment.allowed)
         held[segment.arm] = frozenset(segment.allowed_held)
     return tracker.scene([v.tolist() for v in q], tool, held)
+
+
+def _along(path: Array, fraction: float) -> Array:
+    """The point ``fraction`` of the way along the path's samples (joint-space length)."""
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    reach = np.concatenate([[0.0], np.cumsum(lengths)])
+    target = fraction * reach[-1]
+    k = int(np.clip(np.searchsorted(reach, target, side="right") - 1, 0, len(path) - 2))
+    share = 0.0 if lengths[k] <= 0 else (target - reach[k]) / lengths[k]
+    point: Array = path[k] + share * (path[k + 1] - path[k])
+    return point
 
 
 def _samples(segment: MotionSegment) -> Array:

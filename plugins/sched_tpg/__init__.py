@@ -27,7 +27,7 @@ class TpgParams(BaseModel):
                              "skill where its home visit is not needed (the rewritten "
                              "sequential plan checked against the scene and the other arm)")
     home_via_fractions: tuple[float, ...] = Field(
-        default=(0.25, 0.5), description="where the straight way is blocked, stop this far "
+        default=(0.25, 0.5, 0.75), description="where the straight way is blocked, stop this far "
         "along the way home first (fractions tried in turn)")
 
 
