@@ -8,15 +8,19 @@ chain. For each such visit (a transit to ``home``, only dwells after it, then th
 into the arm's next skill, none with scene events) the move from where the arm was, ``A``,
 to where its next transit ends, ``P``, replaces the home transit: straight, or where that
 is blocked, through a point of the way home (``via_fractions`` of the way along the home
-transit's own path, which may go around something; the arm stops there). The dwells then
-happen at ``P``, and the next transit stands still for no time.
+transit's own path, which may go around something; the arm stops there): the fastest way
+that passes the checks below. The dwells then happen at ``P``, and the next transit stands
+still for no time.
 
 The rewritten sequential plan must stay valid, since the graph's collision edges rest on it
 (each segment was checked against where the other arm stood while it ran):
 
 1. the new move is free of the scene of that moment (bricks, held brick, contact sets),
    the other arm left out;
-2. its samples keep the graph's margin from the other arm where it stands then;
+2. its samples keep the graph's margin from the other arm where it stands then (a first
+   piece along a straight home transit, the other arm where it stood in the plan as
+   planned, was checked by the planner: the graph accepts such rest pairs at the planner's
+   margin);
 3. at ``P``, the arm keeps the graph's margin from every sample of the other arm's
    segments until the next transit (with the bricks those hold), and stays free of the
    scene after each of their scene events.
@@ -44,7 +48,7 @@ from p2p_core.tpg.moves import polyline_duration, polyline_segment, resting_segm
 @dataclass(frozen=True)
 class HomeSkipOptions:
     enabled: bool = True
-    via_fractions: tuple[float, ...] = (0.25, 0.5, 0.75)
+    via_fractions: tuple[float, ...] = (0.1, 0.2, 0.3, 0.5, 0.75)
     min_gain_s: float = 0.05
 
 
@@ -76,10 +80,13 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
     result.visits = len(visits)
     tracker = SceneTracker.start(len(plan.arms), [box_from_artifact(b) for b in plan.scene])
     q = [np.asarray(home, dtype=float) for home in plan.home_q_rad]
+    planned = [v.copy() for v in q]  # where the arms stand in the plan as planned
     for index in range(len(segments)):
         visit = visits.get(index)
         if visit is not None:
-            skip = _try_skip(plan, world, margin, options, result.segments, visit, tracker, q)
+            other = 1 - segments[index].arm
+            skip = _try_skip(plan, world, margin, options, result.segments, visit, tracker, q,
+                             bool(np.array_equal(q[other], planned[other])))
             if skip is not None:
                 gain = _duration(result.segments, visit) - _duration(skip, visit)
                 for k in (visit.home, *visit.dwells, visit.onward):
@@ -91,6 +98,7 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
         for event in segment.events:
             tracker.apply(event)
         q[segment.arm] = _last(segment)
+        planned[segment.arm] = _last(segments[index])
     return result
 
 
@@ -118,7 +126,10 @@ def _visits(segments: list[MotionSegment]) -> list[_Visit]:
 
 def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
               options: HomeSkipOptions, segments: list[MotionSegment], visit: _Visit,
-              tracker: SceneTracker, q: list[Array]) -> list[MotionSegment] | None:
+              tracker: SceneTracker, q: list[Array], other_as_planned: bool
+              ) -> list[MotionSegment] | None:
+    """``other_as_planned``: the other arm stands where it stood in the plan as planned
+    (no skip of its own has moved it), so the planner's checks of the home transit hold."""
     home, onward = segments[visit.home], segments[visit.onward]
     start, goal = _first(home), _last(onward)
     before = _duration(segments, visit)
@@ -131,7 +142,8 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
     ways = [np.asarray([start, goal])]
     ways += [np.asarray([start, _along(_samples(home), f), goal])
              for f in options.via_fractions]
-    ways = [w for w in ways if polyline_duration(plan, home.arm, w) < before - options.min_gain_s]
+    timed = sorted((polyline_duration(plan, home.arm, w), k) for k, w in enumerate(ways))
+    ways = [ways[k] for duration, k in timed if duration < before - options.min_gain_s]
     waiting_checked = False
     for way in ways:
         world.set_scene(_loaded(tracker, q, home))
@@ -146,10 +158,23 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
                                  "straight to the next skill, home skipped" if len(way) == 2
                                  else "to the next skill, part of the way home first; home "
                                  "skipped")
-        if _pairs_clear(world, home.arm, _samples(moved), q[1 - home.arm], margin):
+        unchecked = _unchecked(home, moved, way) if other_as_planned else _samples(moved)
+        if _pairs_clear(world, home.arm, unchecked, q[1 - home.arm], margin):
             trial[visit.home] = moved
             return trial
     return None
+
+
+def _unchecked(home: MotionSegment, moved: MotionSegment, way: Array) -> Array:
+    """The samples of the new move the planner has not checked against the other arm
+    standing where it stood: all of them, but where the home transit was straight and the
+    way starts along it (to a via point), the planner checked that first piece already
+    (continuously, at its own margin, which the graph accepts for such rest pairs)."""
+    samples = _samples(moved)
+    if home.pieces > 1 or len(way) < 3:
+        return samples
+    via = int(np.argmin(np.abs(samples - way[1]).max(axis=1)))
+    return samples[via:]
 
 
 def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment],

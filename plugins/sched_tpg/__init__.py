@@ -27,8 +27,9 @@ class TpgParams(BaseModel):
                              "skill where its home visit is not needed (the rewritten "
                              "sequential plan checked against the scene and the other arm)")
     home_via_fractions: tuple[float, ...] = Field(
-        default=(0.25, 0.5, 0.75), description="where the straight way is blocked, stop this far "
-        "along the way home first (fractions tried in turn)")
+        default=(0.1, 0.2, 0.3, 0.5, 0.75), description="ways through a point this far "
+        "along the home transit's path (the arm stops there), for where the straight way is "
+        "blocked; the fastest that passes the checks is taken")
 
 
 class TpgScheduler:
