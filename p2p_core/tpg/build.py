@@ -126,7 +126,8 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
                                  scheduler=options.scheduler, time_s=time.perf_counter() - began)
     margin = options.margin(plan)
     stats = PairStats()
-    skips = skip_homes(plan, world, margin, options.home_skips)
+    restock = {f"supply:{s.id}": s.restock_s for s in task_plan.supply if s.station}
+    skips = skip_homes(plan, world, margin, options.home_skips, restock)
     graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
     if graph is None and skips.skipped:
         skips = HomeSkips(list(plan.segments), visits=skips.visits)

@@ -65,13 +65,16 @@ class _Visit:
 class HomeSkips:
     segments: list[MotionSegment]
     replaced: dict[int, MotionSegment] = field(default_factory=dict)
+    onward: list[int] = field(default_factory=list)  # the skips' standing transits
     visits: int = 0
     skipped: int = 0
     saved_s: float = 0.0  # the arms' busy time, summed
 
 
 def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
-               options: HomeSkipOptions) -> HomeSkips:
+               options: HomeSkipOptions, restock_s: dict[str, float] | None = None
+               ) -> HomeSkips:
+    """``restock_s``: per station slot (``supply:N``), the operator's time to refill it."""
     segments = list(plan.segments)
     result = HomeSkips(segments)
     if not options.enabled or len(plan.arms) != 2:
@@ -91,6 +94,7 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
                 gain = _duration(result.segments, visit) - _duration(skip, visit)
                 for k in (visit.home, *visit.dwells, visit.onward):
                     result.replaced[k] = skip[k]
+                result.onward.append(visit.onward)
                 result.segments = skip
                 result.skipped += 1
                 result.saved_s += gain
@@ -99,7 +103,44 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
             tracker.apply(event)
         q[segment.arm] = _last(segment)
         planned[segment.arm] = _last(segments[index])
+    _keep_restock_times(result, restock_s or {})
     return result
+
+
+def _keep_restock_times(result: HomeSkips, restock_s: dict[str, float]) -> None:
+    """A station's slot is refilled within ``restock_s`` of the pick that emptied it, and the
+    planner's wait before the next pick of that slot counts on the arm's own time (one arm
+    picks each station). Skips in between shorten that time: the latest of them then has
+    its arm wait the difference at its next skill's start (the transit that stood still)."""
+    segments = result.segments
+    for arm in sorted({s.arm for s in segments}):
+        own = [k for k, s in enumerate(segments) if s.arm == arm]
+        refilled: dict[str, int] = {}
+        for k in own:
+            for key in (e.object for e in segments[k].events if e.kind == "attach"):
+                since = refilled.pop(key, None)
+                if since is None or key not in restock_s:
+                    continue
+                first = next(j for j in own if segments[j].skill == segments[k].skill
+                             and segments[j].kind == "contact")
+                between = [j for j in own if since < j < first]
+                short = restock_s[key] - sum(segments[j].duration_s for j in between)
+                if short > 0.0:
+                    _wait_longer(result, [j for j in between if j in result.onward], short)
+            refilled.update({e.key: k for e in segments[k].events if e.kind == "restock"})
+
+
+def _wait_longer(result: HomeSkips, standing: list[int], short: float) -> None:
+    """The latest of these standing transits (of skipped homes) waits ``short`` longer."""
+    assert standing, "only a skipped home shortens the time between a station's picks"
+    k = standing[-1]
+    segment = result.segments[k]
+    longer = short + 1e-6  # the schedule rounds times to the microsecond
+    waiting = resting_segment(segment, _last(segment), segment.duration_s + longer,
+                              "waits for the operator to restock a station (its home visit "
+                              "was skipped)")
+    result.replaced[k] = result.segments[k] = waiting
+    result.saved_s -= longer
 
 
 def _visits(segments: list[MotionSegment]) -> list[_Visit]:

@@ -92,6 +92,9 @@ def test_stations_are_restocked_between_picks_in_motion_and_in_the_twin(tmp_path
     tpg = stages.schedule(plan, motion)
     strict = PybulletBackend(PybulletParams(scene_margin_m=0.0, arm_margin_m=0.0))
     assert verify_execution(plan, motion, tpg, strict.world(design), dt_s=0.01).ok
+    # skipped home visits shorten an arm's own time between picks: the waits make up for it
+    assert tpg.homes_skipped > 0
+    assert any("restock" in s.message for s in tpg.replaced)
     # the operator's restock time passes before a station is picked again, in the schedule
     supply_of = {c.id: c.supply for c in plan.skills if c.skill == "pick"}
     restock_s = {s.id: s.restock_s for s in plan.supply}
