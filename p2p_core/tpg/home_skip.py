@@ -121,19 +121,18 @@ def _keep_restock_times(result: HomeSkips, restock_s: dict[str, float]) -> None:
                 since = refilled.pop(key, None)
                 if since is None or key not in restock_s:
                     continue
-                first = next(j for j in own if segments[j].skill == segments[k].skill
-                             and segments[j].kind == "contact")
+                first = next((j for j in own if segments[j].skill == segments[k].skill
+                              and segments[j].kind == "contact"), k)
                 between = [j for j in own if since < j < first]
                 short = restock_s[key] - sum(segments[j].duration_s for j in between)
-                if short > 0.0:
-                    _wait_longer(result, [j for j in between if j in result.onward], short)
+                standing = [j for j in between if j in result.onward]
+                if short > 1e-6 and standing:  # else the plan as planned was that short
+                    _wait_longer(result, standing[-1], short)
             refilled.update({e.key: k for e in segments[k].events if e.kind == "restock"})
 
 
-def _wait_longer(result: HomeSkips, standing: list[int], short: float) -> None:
-    """The latest of these standing transits (of skipped homes) waits ``short`` longer."""
-    assert standing, "only a skipped home shortens the time between a station's picks"
-    k = standing[-1]
+def _wait_longer(result: HomeSkips, k: int, short: float) -> None:
+    """The standing transit ``k`` (of a skipped home) waits ``short`` longer."""
     segment = result.segments[k]
     longer = short + 1e-6  # the schedule rounds times to the microsecond
     waiting = resting_segment(segment, _last(segment), segment.duration_s + longer,
