@@ -24,6 +24,8 @@ from p2p_core.robotics.cell import Workcell, resolve_cell
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.sequential import SequentialPlanner, Settings
 
+MAX_TOOL_MOVES = 20_000  # kept inverse-kinematics answers per cell
+
 
 class RRTConnectParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
@@ -63,6 +65,10 @@ class RRTConnectPlanner:
 
     def __init__(self, params: RRTConnectParams | None = None):
         self.params = params or RRTConnectParams()
+        # Inverse-kinematics answers for tool moves (back-offs, exits, clear poses), per
+        # cell: a pure function of the kinematics, asked again by every re-allocation's
+        # probe and plan. Emptied when full.
+        self._moves: dict[str, dict[tuple[int, bytes, bytes], Array | None]] = {}
 
     def settings(self) -> Settings:
         p = self.params
@@ -90,7 +96,7 @@ class RRTConnectPlanner:
                              f"plan is for cell {cell.name!r}", stage="motion",
                              plugin=self.name)
         settings = self.settings()
-        moves: dict[tuple[int, bytes, bytes], Array | None] = {}  # shared: same IK answers
+        moves = self._tool_moves(cell, task_plan)
         if self.params.probe_first:
             probe = SequentialPlanner(world, task_plan, design, cell,
                                       replace(settings, probe=True), seed, self.name,
@@ -101,6 +107,15 @@ class RRTConnectPlanner:
                                     moves)
         result: MotionPlan = planner.run()
         return result.model_copy(update={"time_s": time.perf_counter() - began})
+
+
+    def _tool_moves(self, cell: Workcell, task_plan: TaskPlan
+                    ) -> dict[tuple[int, bytes, bytes], Array | None]:
+        key = f"{cell.name}|{task_plan.cell_file}"
+        moves = self._moves.setdefault(key, {})
+        if len(moves) > MAX_TOOL_MOVES:
+            moves.clear()
+        return moves
 
 
 def _cell_of(task_plan: TaskPlan) -> Workcell:

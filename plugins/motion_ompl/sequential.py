@@ -72,6 +72,9 @@ EVENT_WAYPOINTS = ("down", "up")
 WAYPOINT_TOLERANCE_M = 0.001
 
 
+_UNKNOWN: Any = object()  # a tool move not worked out yet (None: unreachable)
+
+
 @dataclass(frozen=True)
 class Settings:
     velocity_scale: float = 0.5
@@ -401,14 +404,15 @@ class SequentialPlanner:
         """The configuration with the tool moved by ``move`` (world metres, orientation kept;
         inverse kinematics nearest ``q``), or None where there is none."""
         key = (arm, np.asarray(q, dtype=float).tobytes(), np.asarray(move, dtype=float).tobytes())
-        if key not in self.moved_cache:
+        found = self.moved_cache.get(key, _UNKNOWN)  # one lookup: the cache may be shared
+        if found is _UNKNOWN:
             robot = self.cell.arms[arm]
             target = robot.fk_world(q)
             target[:3, 3] += move
             result = robot.ik_world(target[None], q[None], exhaustive=False)
-            self.moved_cache[key] = result.q[0] if bool(result.reachable[0]) else None
-        found = self.moved_cache[key]
-        return None if found is None else found.copy()
+            found = result.q[0] if bool(result.reachable[0]) else None
+            self.moved_cache[key] = found
+        return None if found is None else np.array(found)
 
     # -- waypoints and contacts ---------------------------------------------------------------
 

@@ -45,6 +45,8 @@ HELD_REACH_M = 0.08
 
 
 COARSE_SAMPLES = 8  # samples of an edge checked before the rest (valid_motion)
+MASKS_KEPT = 4096  # contact masks per scene content and contact sets (a few kB each)
+POSES_KEPT = 64  # body poses of an arm standing still, per configuration
 
 
 class _Placements:
@@ -96,7 +98,8 @@ class PybulletWorld:
                            allowed=(frozenset(),) * self.n_arms,
                            allowed_held=(frozenset(),) * self.n_arms)
         self._others: list[tuple[Array, Array]] = []
-        self._pose_cache: dict[int, tuple[object, object, tuple[Array, Array]]] = {}
+        self._pose_cache: dict[tuple[int, tuple[float, ...]],
+                               tuple[object, tuple[Array, Array]]] = {}
         self._mask_cache: dict[object, tuple[list[Array], dict[tuple[int, int], Array]]] = {}
         self.checks = 0
         self._answers = Answers()  # repeated valid / valid_motion / valid_edge queries
@@ -212,13 +215,41 @@ class PybulletWorld:
     # -- CollisionWorld: scene ------------------------------------------------------------------
 
     def set_scene(self, scene: Scene) -> None:
+        moved = self._move_bricks(scene)
+        self.scene = scene
+        self._answers.new_scene()
+        if moved or not hasattr(self, "_statics"):
+            # in key order: the same scene content gives the same masks, however it came
+            self._statics = [*self._fixed, *(self._bricks[k] for k in sorted(self._bricks))]
+            self._static_boxes = np.array([s.box for s in self._statics]).reshape(-1, 6)
+            self._static_poses = np.array([s.pose for s in self._statics]).reshape(-1, 4, 4)
+            self._static_halves = np.array([s.size for s in self._statics]).reshape(-1, 3) / 2.0
+            self._static_keys = tuple(s.key for s in self._statics)
+        self._others = [self._arm_posed(arm, scene.arm_q[arm], scene.held[arm])
+                        for arm in range(self.n_arms)]
+        counts = [len(b) + (self.scene.held[a] is not None) for a, b in enumerate(self.bodies)]
+        mask_key = (tuple(counts), scene.allowed, scene.allowed_held, self._static_keys)
+        if mask_key not in self._mask_cache:
+            if len(self._mask_cache) > MASKS_KEPT:
+                self._mask_cache.clear()
+            self._mask_cache[mask_key] = (
+                [self._env_mask(a, counts[a]) for a in range(self.n_arms)],
+                {(a, b): self._cross_mask(a, counts[a], b, counts[b])
+                 for a in range(self.n_arms) for b in range(self.n_arms) if a != b})
+        self._env_masks, self._cross_masks = self._mask_cache[mask_key]
+
+    def _move_bricks(self, scene: Scene) -> bool:
+        """Put the scene's boxes in place; whether any was added, moved or removed."""
         wanted = {box.key: box for box in scene.boxes}
-        for key in [k for k in self._bricks if k not in wanted]:
+        gone = [k for k in self._bricks if k not in wanted]
+        for key in gone:
             self._remove(key)
+        moved = bool(gone)
         for key, box in wanted.items():
             current = self._bricks.get(key)
             if current is not None and current.source is box:
                 continue  # the same box as before: nothing moved
+            moved = True
             if current is None or current.size != box.size:
                 if current is not None:
                     self._remove(key)
@@ -227,34 +258,21 @@ class PybulletWorld:
                 self._place(current.body, box.pose)
                 current.box = box_of_box(box.size, box.pose)
                 current.source, current.pose = box, box.pose
-        self.scene = scene
-        self._answers.new_scene()
-        self._statics = [*self._fixed, *self._bricks.values()]
-        self._static_boxes = np.array([s.box for s in self._statics]).reshape(-1, 6)
-        self._static_poses = np.array([s.pose for s in self._statics]).reshape(-1, 4, 4)
-        self._static_halves = np.array([s.size for s in self._statics]).reshape(-1, 3) / 2.0
-        self._others = []
-        for arm in range(self.n_arms):
-            held = scene.held[arm]
-            q_key = tuple(scene.arm_q[arm])
-            cached = self._pose_cache.get(arm)
-            if cached is None or cached[0] != q_key or cached[1] is not held:
-                q = np.asarray(scene.arm_q[arm], dtype=float)[None]
-                poses, _ = self._posed(arm, q)
-                cached = (q_key, held, (poses[0], self._boxes(arm, poses)[0]))
-                self._pose_cache[arm] = cached
-            self._others.append(cached[2])
-        counts = [len(b) + (self.scene.held[a] is not None) for a, b in enumerate(self.bodies)]
-        mask_key = (tuple(counts), scene.allowed, scene.allowed_held,
-                    tuple(s.key for s in self._statics))
-        if mask_key not in self._mask_cache:
-            if len(self._mask_cache) > 256:
-                self._mask_cache.clear()
-            self._mask_cache[mask_key] = (
-                [self._env_mask(a, counts[a]) for a in range(self.n_arms)],
-                {(a, b): self._cross_mask(a, counts[a], b, counts[b])
-                 for a in range(self.n_arms) for b in range(self.n_arms) if a != b})
-        self._env_masks, self._cross_masks = self._mask_cache[mask_key]
+        return moved
+
+    def _arm_posed(self, arm: int, q: Joints, held: object) -> tuple[Array, Array]:
+        """Body poses and boxes of an arm standing at ``q`` (the other arm, for checks),
+        kept for the last few configurations (an arm at rest is asked for again and again)."""
+        key = (arm, tuple(q))
+        cached = self._pose_cache.get(key)
+        if cached is not None and cached[0] is held:
+            return cached[1]
+        poses, _ = self._posed(arm, np.asarray(q, dtype=float)[None])
+        found = (poses[0], self._boxes(arm, poses)[0])
+        if len(self._pose_cache) > POSES_KEPT:
+            self._pose_cache.clear()
+        self._pose_cache[key] = (held, found)
+        return found
 
     def _add(self, box: Box) -> None:
         size = _size_key(box.size)
