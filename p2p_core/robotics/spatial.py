@@ -145,6 +145,30 @@ def matrix_to_quaternion(rotation: Array) -> Array:
     return quat if quat[3] >= 0 else -quat
 
 
+def matrices_to_quaternions(rotations: Array) -> Array:
+    """Quaternions ``(..., 4)`` (x, y, z, w) of rotation matrices ``(..., 3, 3)``, all at
+    once (Shepperd's method: per matrix, the form whose square root is largest)."""
+    m = np.asarray(rotations, dtype=float).reshape(-1, 3, 3)
+    d0, d1, d2 = m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]
+    forms = np.stack([d0 + d1 + d2, d0 - d1 - d2, d1 - d0 - d2, d2 - d0 - d1], axis=1)
+    pick = np.argmax(forms, axis=1)
+    root = np.sqrt(np.maximum(1.0 + forms[np.arange(len(m)), pick], 1e-300))
+    r = 0.5 / root
+    a21, a12 = m[:, 2, 1], m[:, 1, 2]
+    a02, a20 = m[:, 0, 2], m[:, 2, 0]
+    a10, a01 = m[:, 1, 0], m[:, 0, 1]
+    by_form = [
+        np.stack([(a21 - a12) * r, (a02 - a20) * r, (a10 - a01) * r, root / 2], axis=1),
+        np.stack([root / 2, (a01 + a10) * r, (a02 + a20) * r, (a21 - a12) * r], axis=1),
+        np.stack([(a01 + a10) * r, root / 2, (a12 + a21) * r, (a02 - a20) * r], axis=1),
+        np.stack([(a02 + a20) * r, (a12 + a21) * r, root / 2, (a10 - a01) * r], axis=1),
+    ]
+    quat = np.choose(pick[:, None], by_form)
+    quat /= np.linalg.norm(quat, axis=1, keepdims=True)
+    result: Array = quat.reshape(*np.shape(rotations)[:-2], 4)
+    return result
+
+
 def quaternion_to_matrix(quat: Array | Sequence[float]) -> Array:
     x, y, z, w = np.asarray(quat, dtype=float) / np.linalg.norm(quat)
     return np.array(

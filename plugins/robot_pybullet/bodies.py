@@ -11,10 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from p2p_core.robotics.cell import Arm
-from p2p_core.robotics.spatial import Array, axis_angle_matrices
+from p2p_core.robotics.spatial import Array, axis_angle_matrices, matrices_to_quaternions
 
 
 @dataclass(frozen=True)
@@ -201,9 +200,7 @@ def _static_links(arm: Arm) -> list[str]:
 
 def quaternions(rotations: Array) -> Array:
     """Quaternions ``(..., 4)`` (x, y, z, w, pybullet's order) of rotation matrices."""
-    flat = np.asarray(rotations).reshape(-1, 3, 3)
-    result: Array = Rotation.from_matrix(flat).as_quat().reshape(*rotations.shape[:-2], 4)
-    return result
+    return matrices_to_quaternions(rotations)
 
 
 def obb_overlap(pose_a: Array, half_a: Array, pose_b: Array, half_b: Array,

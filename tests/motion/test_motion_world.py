@@ -201,3 +201,26 @@ def test_near_body_pairs_are_the_overlapping_box_pairs(seed: int, rows: int, bod
     expected = np.nonzero(boxes_overlap(a[:, :, None], b[:, None], margin))
     found = near_body_pairs(a, b, margin)
     assert [x.tolist() for x in found] == [x.tolist() for x in expected]
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), count=st.integers(1, 20), flip=st.booleans())
+def test_quaternions_of_many_matrices_match_one_at_a_time(seed: int, count: int,
+                                                          flip: bool) -> None:
+    from p2p_core.robotics.spatial import (
+        matrices_to_quaternions,
+        matrix_to_quaternion,
+        quaternion_to_matrix,
+    )
+
+    rng = np.random.default_rng(seed)
+    quats = rng.normal(size=(count, 4))
+    if flip:  # rotations by about half a turn: the trace is near -1, w near 0
+        quats[:, 3] *= 1e-6
+    rotations = np.stack([quaternion_to_matrix(q) for q in quats])
+    many = matrices_to_quaternions(rotations)
+    assert many.shape == (count, 4)
+    for rotation, quat in zip(rotations, many, strict=True):
+        one = matrix_to_quaternion(rotation)
+        assert min(np.abs(quat - one).max(), np.abs(quat + one).max()) < 1e-9
+        assert np.allclose(quaternion_to_matrix(quat), rotation, atol=1e-9)
