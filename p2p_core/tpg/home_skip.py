@@ -29,6 +29,10 @@ Samples are at most ``sample_spacing_m`` apart and one arm stands still, so chec
 the graph's margin keeps the arms ``margin - sample_spacing_m`` apart (12 mm by default)
 in between, more than the planner's margin. Skips are decided in the sequential order, each
 against the plan with the earlier ones in place.
+
+A station's restock wait counts on the picking arm's own time since the pick that emptied
+the slot; where skips in between shorten that time below the operator's ``restock_s``, the
+latest of them has its arm wait the difference where it stands still.
 """
 
 from __future__ import annotations
