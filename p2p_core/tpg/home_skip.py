@@ -32,7 +32,7 @@ against the plan with the earlier ones in place.
 
 A station's restock wait counts on the picking arm's own time since the pick that emptied
 the slot; where skips in between shorten that time below the operator's ``restock_s``, the
-latest of them has its arm wait the difference where it stands still.
+latest of them has its arm wait the difference where it stands still (:mod:`.restock`).
 """
 
 from __future__ import annotations
@@ -47,6 +47,7 @@ from p2p_core.motion.scene import Scene, SceneTracker, box_from_artifact
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.spatial import Array
 from p2p_core.tpg.moves import polyline_duration, polyline_segment, resting_segment
+from p2p_core.tpg.restock import wait_for_restocks
 
 
 @dataclass(frozen=True)
@@ -107,43 +108,11 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
             tracker.apply(event)
         q[segment.arm] = _last(segment)
         planned[segment.arm] = _last(segments[index])
-    _keep_restock_times(result, restock_s or {})
+    for k, waiting in wait_for_restocks(result.segments, result.onward,
+                                        restock_s or {}).items():
+        result.saved_s -= waiting.duration_s - result.segments[k].duration_s
+        result.replaced[k] = result.segments[k] = waiting
     return result
-
-
-def _keep_restock_times(result: HomeSkips, restock_s: dict[str, float]) -> None:
-    """A station's slot is refilled within ``restock_s`` of the pick that emptied it, and the
-    planner's wait before the next pick of that slot counts on the arm's own time (one arm
-    picks each station). Skips in between shorten that time: the latest of them then has
-    its arm wait the difference at its next skill's start (the transit that stood still)."""
-    segments = result.segments
-    for arm in sorted({s.arm for s in segments}):
-        own = [k for k, s in enumerate(segments) if s.arm == arm]
-        refilled: dict[str, int] = {}
-        for k in own:
-            for key in (e.object for e in segments[k].events if e.kind == "attach"):
-                since = refilled.pop(key, None)
-                if since is None or key not in restock_s:
-                    continue
-                first = next((j for j in own if segments[j].skill == segments[k].skill
-                              and segments[j].kind == "contact"), k)
-                between = [j for j in own if since < j < first]
-                short = restock_s[key] - sum(segments[j].duration_s for j in between)
-                standing = [j for j in between if j in result.onward]
-                if short > 1e-6 and standing:  # else the plan as planned was that short
-                    _wait_longer(result, standing[-1], short)
-            refilled.update({e.key: k for e in segments[k].events if e.kind == "restock"})
-
-
-def _wait_longer(result: HomeSkips, k: int, short: float) -> None:
-    """The standing transit ``k`` (of a skipped home) waits ``short`` longer."""
-    segment = result.segments[k]
-    longer = short + 1e-6  # the schedule rounds times to the microsecond
-    waiting = resting_segment(segment, _last(segment), segment.duration_s + longer,
-                              "waits for the operator to restock a station (its home visit "
-                              "was skipped)")
-    result.replaced[k] = result.segments[k] = waiting
-    result.saved_s -= longer
 
 
 def _visits(segments: list[MotionSegment]) -> list[_Visit]:

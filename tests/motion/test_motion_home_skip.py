@@ -106,3 +106,42 @@ def test_a_timed_polyline_rests_at_its_vertices_and_keeps_the_sample_spacing(
     points = world.body_points(arm, positions)
     steps = np.linalg.norm(np.diff(points, axis=0), axis=-1).max(axis=1)
     assert steps.max() <= motion.sample_spacing_m + 1e-9
+
+
+def _segment(index: int, skill: int, kind: str, duration: float,
+             events: tuple[Any, ...] = ()) -> Any:
+    from p2p_core.artifacts.motion import MotionSegment, Trajectory
+
+    status = "dwell" if kind == "dwell" else "straight"
+    return MotionSegment(index=index, skill=skill, arm=0, step=0, kind=kind, status=status,
+                         duration_s=duration, events=events,
+                         trajectory=Trajectory(joint_names=("j",), times_s=(0.0, duration),
+                                               positions=((0.0,), (0.0,))))
+
+
+@settings(max_examples=40, deadline=None)
+@given(restock=st.floats(0.5, 20.0), durations=st.lists(st.floats(0.0, 3.0), min_size=1,
+                                                        max_size=5))
+def test_a_station_is_picked_again_only_once_the_operator_has_refilled_it(
+        restock: float, durations: list[float]) -> None:
+    from p2p_core.artifacts.motion import Pose, SceneEvent
+    from p2p_core.tpg.restock import wait_for_restocks
+
+    there = Pose(position_m=(0.4, 0.1, 0.1), quaternion_xyzw=(0.0, 0.0, 0.0, 1.0))
+    take = SceneEvent(kind="attach", object="supply:0", key="design:0", arm=0,
+                      tool_from_object=there, world_pose=there)
+    refill = SceneEvent(kind="restock", object="supply:0", key="supply:0", arm=0,
+                        world_pose=there, size_m=(0.032, 0.016, 0.0096))
+    segments = [_segment(0, 1, "contact", 0.5, (take, refill))]
+    segments += [_segment(1 + k, 2 + k, "transit", d) for k, d in enumerate(durations)]
+    n = len(segments)
+    segments += [_segment(n, 50, "transit", 0.0), _segment(n + 1, 51, "contact", 0.3),
+                 _segment(n + 2, 51, "contact", 0.2, (take,))]
+    standing = [n]  # a skipped home's transit that stands still
+    longer = wait_for_restocks(segments, standing, {"supply:0": restock})
+    timed = [longer.get(k, s) for k, s in enumerate(segments)]
+    gap = sum(s.duration_s for s in timed[1:n + 1])  # refill's segment end -> first contact
+    assert gap >= restock - 1e-9
+    assert set(longer) <= set(standing)
+    assert sum(durations) >= restock or longer  # waits only where the plan was too short
+    assert gap <= max(restock, sum(durations)) + 1e-5  # and no longer than it must

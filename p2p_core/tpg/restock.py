@@ -1,0 +1,54 @@
+"""Station restock times kept after a plan's timing changed on an arm's own chain.
+
+A station's slot is refilled by an operator within ``restock_s`` of the pick that emptied
+it, and the planner's wait before the next pick of that slot counts on the picking arm's own
+time (one arm picks each station): a schedule of the graph can only stretch that time, never
+shorten it. A change that shortens a segment between the two picks (a skipped home) can:
+then the arm waits the difference where it stood still in one of the changed segments.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from p2p_core.artifacts.motion import MotionSegment
+from p2p_core.tpg.moves import resting_segment
+
+ROUNDING_S = 1e-6  # the schedule rounds times to the microsecond
+
+
+def wait_for_restocks(segments: list[MotionSegment], standing: list[int],
+                      restock_s: dict[str, float]) -> dict[int, MotionSegment]:
+    """The segments among ``standing`` (where an arm stands still) that must last longer,
+    and their longer versions: for each pick of a station slot (``supply:N`` in
+    ``restock_s``), the time on its arm from the segment that started the refill to the
+    pick's first contact is at least the operator's; the latest standing segment in between
+    takes up what is missing. ``segments`` is left as it was."""
+    timed = list(segments)
+    longer: dict[int, MotionSegment] = {}
+    for arm in sorted({s.arm for s in timed}):
+        own = [k for k, s in enumerate(timed) if s.arm == arm]
+        refilled: dict[str, int] = {}
+        for k in own:
+            for key in (e.object for e in timed[k].events if e.kind == "attach"):
+                since = refilled.pop(key, None)
+                if since is None or key not in restock_s:
+                    continue
+                first = next((j for j in own if timed[j].skill == timed[k].skill
+                              and timed[j].kind == "contact"), k)
+                between = [j for j in own if since < j < first]
+                short = restock_s[key] - sum(timed[j].duration_s for j in between)
+                waits = [j for j in between if j in standing]
+                if short > ROUNDING_S and waits:  # else the plan as planned was that short
+                    j = waits[-1]
+                    timed[j] = longer[j] = _waiting(timed[j], short + ROUNDING_S)
+            refilled.update({e.key: k for e in timed[k].events if e.kind == "restock"})
+    return longer
+
+
+def _waiting(segment: MotionSegment, extra_s: float) -> MotionSegment:
+    assert segment.trajectory is not None
+    still = np.asarray(segment.trajectory.positions[-1], dtype=float)
+    return resting_segment(segment, still, segment.duration_s + extra_s,
+                           "waits for the operator to restock a station (its home visit was "
+                           "skipped)")
