@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:<28}{'yes' if found else 'no':<7}" + "".join(f"{c:>14}" for c in cells)
               + f"{DESIGNS.get(name, float('nan')):>10.1f}{_fmt(sequential):>9}"
               f"{_fmt(scheduled):>9}{_fmt(plain):>9}"
-              f"{'-' if cut is None else f'{cut:.0%}':>7}{waits:>14}"
+              f"{'-' if cut is None else f'{cut:.1%}':>7}{waits:>14}"
               f"{runs[0].reallocations:>8}  {targets}", flush=True)
         if not found:
             failures.append(f"{name}: {runs[0].failed}")

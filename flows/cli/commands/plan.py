@@ -188,7 +188,7 @@ def _human(data: dict[str, Any]) -> str:
                                                               strict=False))
         skipped = data.get("tpg", {}).get("homes_skipped", 0)
         lines.append(f"makespan: sequential {makespan['sequential']:.1f} s, TPG "
-                     f"{makespan['tpg']:.1f} s ({data['makespan_reduction']:.0%} shorter"
+                     f"{makespan['tpg']:.1f} s ({data['makespan_reduction']:.1%} shorter"
                      + (f", {skipped} home visits skipped" if skipped else "")
                      + f"); waiting {waiting}")
     lines.append(f"artifacts: {data['plan_path']}")
