@@ -19,6 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from p2p_core.artifacts import MotionPlan, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import StageError
+from p2p_core.memo import BoundedMemo
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.cell import Workcell, resolve_cell
 from p2p_core.robotics.spatial import Array
@@ -67,8 +68,8 @@ class RRTConnectPlanner:
         self.params = params or RRTConnectParams()
         # Inverse-kinematics answers for tool moves (back-offs, exits, clear poses), per
         # cell: a pure function of the kinematics, asked again by every re-allocation's
-        # probe and plan. Emptied when full.
-        self._moves: dict[str, dict[tuple[int, bytes, bytes], Array | None]] = {}
+        # probe and plan.
+        self._moves: dict[str, BoundedMemo[tuple[int, bytes, bytes], Array | None]] = {}
 
     def settings(self) -> Settings:
         p = self.params
@@ -108,14 +109,12 @@ class RRTConnectPlanner:
         result: MotionPlan = planner.run()
         return result.model_copy(update={"time_s": time.perf_counter() - began})
 
-
     def _tool_moves(self, cell: Workcell, task_plan: TaskPlan
-                    ) -> dict[tuple[int, bytes, bytes], Array | None]:
+                    ) -> BoundedMemo[tuple[int, bytes, bytes], Array | None]:
         key = f"{cell.name}|{task_plan.cell_file}"
-        moves = self._moves.setdefault(key, {})
-        if len(moves) > MAX_TOOL_MOVES:
-            moves.clear()
-        return moves
+        if key not in self._moves:
+            self._moves[key] = BoundedMemo(MAX_TOOL_MOVES)
+        return self._moves[key]
 
 
 def _cell_of(task_plan: TaskPlan) -> Workcell:

@@ -16,6 +16,7 @@ from typing import TypeVar
 
 import numpy as np
 
+from p2p_core.memo import BoundedMemo
 from p2p_core.motion.scene import Scene
 
 T = TypeVar("T")
@@ -39,7 +40,7 @@ def scene_key(scene: Scene) -> Hashable:
 
 class Answers:
     def __init__(self) -> None:
-        self._kept: dict[Hashable, object] = {}
+        self._kept: BoundedMemo[Hashable, object] = BoundedMemo(KEPT)
         self._scene: Hashable | None = None
 
     def new_scene(self) -> None:
@@ -51,8 +52,6 @@ class Answers:
         key = (self._scene, query)
         if key in self._kept:
             return self._kept[key]  # type: ignore[return-value]
-        if len(self._kept) >= KEPT:
-            self._kept.clear()
         value = compute()
         self._kept[key] = value
         return value

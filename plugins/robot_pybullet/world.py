@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet  # prints its build banner on stderr, not stdout
 
+from p2p_core.memo import BoundedMemo
 from p2p_core.motion.geometry import PLATE, TABLE
 from p2p_core.motion.limits import chain_lever_arms, urdf_velocity_limits
 from p2p_core.motion.scene import Box, Scene, arm_part
@@ -98,9 +99,11 @@ class PybulletWorld:
                            allowed=(frozenset(),) * self.n_arms,
                            allowed_held=(frozenset(),) * self.n_arms)
         self._others: list[tuple[Array, Array]] = []
-        self._pose_cache: dict[tuple[int, tuple[float, ...]],
-                               tuple[object, tuple[Array, Array]]] = {}
-        self._mask_cache: dict[object, tuple[list[Array], dict[tuple[int, int], Array]]] = {}
+        self._pose_cache: BoundedMemo[tuple[int, tuple[float, ...]],
+                                      tuple[object, tuple[Array, Array]]] = BoundedMemo(
+            POSES_KEPT)
+        self._mask_cache: BoundedMemo[object, tuple[list[Array], dict[tuple[int, int], Array]]] = \
+            BoundedMemo(MASKS_KEPT)
         self.checks = 0
         self._answers = Answers()  # repeated valid / valid_motion / valid_edge queries
         self.set_scene(self.scene)
@@ -230,8 +233,6 @@ class PybulletWorld:
         counts = [len(b) + (self.scene.held[a] is not None) for a, b in enumerate(self.bodies)]
         mask_key = (tuple(counts), scene.allowed, scene.allowed_held, self._static_keys)
         if mask_key not in self._mask_cache:
-            if len(self._mask_cache) > MASKS_KEPT:
-                self._mask_cache.clear()
             self._mask_cache[mask_key] = (
                 [self._env_mask(a, counts[a]) for a in range(self.n_arms)],
                 {(a, b): self._cross_mask(a, counts[a], b, counts[b])
@@ -269,8 +270,6 @@ class PybulletWorld:
             return cached[1]
         poses, _ = self._posed(arm, np.asarray(q, dtype=float)[None])
         found = (poses[0], self._boxes(arm, poses)[0])
-        if len(self._pose_cache) > POSES_KEPT:
-            self._pose_cache.clear()
         self._pose_cache[key] = (held, found)
         return found
 

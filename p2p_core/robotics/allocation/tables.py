@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from p2p_core.memo import BoundedMemo
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.spatial import Array
 from p2p_core.robotics.waypoints import OK, solve_chains
@@ -35,7 +36,7 @@ class ChainMemo:
     KEPT = 20_000  # chains (a design asks for one or two thousand); all dropped when full
 
     def __init__(self) -> None:
-        self._kept: dict[tuple[object, ...], ChainResult] = {}
+        self._kept: BoundedMemo[tuple[object, ...], ChainResult] = BoundedMemo(self.KEPT)
 
     def key(self, arm: int, weights: Array | None, poses: Array) -> tuple[object, ...]:
         return (arm, None if weights is None else np.asarray(weights, dtype=float).tobytes(),
@@ -45,8 +46,6 @@ class ChainMemo:
         return self._kept.get(key)
 
     def put(self, key: tuple[object, ...], result: ChainResult) -> None:
-        if len(self._kept) >= self.KEPT:
-            self._kept.clear()
         self._kept[key] = result
 
 
