@@ -127,6 +127,14 @@ class SceneTracker:
         return Scene(tuple(self.boxes.values()), tuple(self.held),
                      tuple(tuple(float(v) for v in q) for q in arm_q), tool, held)
 
+    def scene_moving(self, arm_q: Sequence[Sequence[float]], arm: int,
+                     allowed: Iterable[str], allowed_held: Iterable[str]) -> Scene:
+        """The scene with one arm's contact sets (the arm that moves), the others' empty."""
+        tool = [frozenset[str]() for _ in range(self.n_arms)]
+        held = [frozenset[str]() for _ in range(self.n_arms)]
+        tool[arm], held[arm] = frozenset(allowed), frozenset(allowed_held)
+        return self.scene(arm_q, tool, held)
+
     def attach(self, arm: int, object_key: str, new_key: str, tool: Array) -> SceneEvent:
         """Box ``object_key`` joins ``arm``'s tool (``tool``: the tool pose now)."""
         box = self.boxes.pop(object_key)

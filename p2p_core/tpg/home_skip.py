@@ -200,8 +200,12 @@ def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment
     tracker = tracker.copy()
     q = [v.copy() for v in q]
     q[arm] = goal
-    world.set_scene(_loaded(tracker, q, None))
-    if not world.valid_many(arm, goal[None], others=False).all():
+
+    def free_there() -> bool:  # the waiting arm against the scene as it is now
+        world.set_scene(_loaded(tracker, q, None))
+        return bool(world.valid_many(arm, goal[None], others=False).all())
+
+    if not free_there():
         return False
     run: list[MotionSegment] = []
 
@@ -227,8 +231,7 @@ def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment
             return False
         for event in segment.events:
             tracker.apply(event)
-        world.set_scene(_loaded(tracker, q, None))
-        if not world.valid_many(arm, goal[None], others=False).all():
+        if not free_there():
             return False
     return run_clear()
 
@@ -241,13 +244,11 @@ def _pairs_clear(world: CollisionWorld, arm: int, samples: Array, still: Array,
 
 
 def _loaded(tracker: SceneTracker, q: list[Array], segment: MotionSegment | None) -> Scene:
-    """The scene of that moment, with the moving segment's contact sets."""
-    none: frozenset[str] = frozenset()
-    tool, held = [none] * len(q), [none] * len(q)
-    if segment is not None:
-        tool[segment.arm] = frozenset(segment.allowed)
-        held[segment.arm] = frozenset(segment.allowed_held)
-    return tracker.scene([v.tolist() for v in q], tool, held)
+    """The scene of that moment, with the moving segment's contact sets (none: no arm's)."""
+    arm_q = [v.tolist() for v in q]
+    if segment is None:
+        return tracker.scene(arm_q)
+    return tracker.scene_moving(arm_q, segment.arm, segment.allowed, segment.allowed_held)
 
 
 def _along(path: Array, fraction: float) -> Array:

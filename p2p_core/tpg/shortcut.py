@@ -114,11 +114,8 @@ def _env_free(plan: MotionPlan, world: CollisionWorld, segments: list[MotionSegm
         for event in segment.events:
             tracker.apply(event)
     arm = straight.arm
-    tool = [frozenset[str]() for _ in plan.arms]
-    held = [frozenset[str]() for _ in plan.arms]
-    tool[arm], held[arm] = frozenset(straight.allowed), frozenset(straight.allowed_held)
-    q = [list(q) for q in plan.home_q_rad]
-    world.set_scene(tracker.scene(q, tool, held))
+    world.set_scene(tracker.scene_moving(plan.home_q_rad, arm, straight.allowed,
+                                         straight.allowed_held))
     trajectory = straight.trajectory
     assert trajectory is not None
     return world.valid_edge(arm, trajectory.positions[0], trajectory.positions[-1],
