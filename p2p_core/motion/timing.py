@@ -23,6 +23,10 @@ import numpy as np
 
 from p2p_core.robotics.spatial import Array
 
+# Straight moves are sampled this much finer than the sample spacing, then thinned with the
+# arm's actual motion (:func:`thin_samples`): the planner's and the graph's alike.
+FINE_FRACTION = 0.25
+
 
 @dataclass(frozen=True)
 class PathProfile:

@@ -13,11 +13,14 @@ import itertools
 import numpy as np
 
 from p2p_core.artifacts.motion import MotionPlan, MotionSegment, Trajectory
-from p2p_core.motion.timing import sample_straight, straight_profile, thin_samples
+from p2p_core.motion.timing import (
+    FINE_FRACTION,
+    sample_straight,
+    straight_profile,
+    thin_samples,
+)
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.spatial import Array
-
-FINE_FRACTION = 0.25  # pieces are sampled this much finer than the spacing, then thinned
 
 
 def polyline_duration(plan: MotionPlan, arm: int, vertices: Array) -> float:

@@ -20,6 +20,7 @@ from typing import Any, Literal
 import numpy as np
 
 from p2p_core.motion.timing import (
+    FINE_FRACTION,
     displacement_bound,
     resample_by_displacement,
     sample_straight,
@@ -37,7 +38,6 @@ class Limits:
     levers: Array
 
 
-FINE_FRACTION = 0.25  # straight paths are sampled this much finer, then thinned
 
 
 @dataclass(frozen=True)
