@@ -36,6 +36,7 @@ from p2p_core.tpg.collisions import PairStats, collision_edges, node_boxes
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
 from p2p_core.tpg.home_skip import HomeSkipOptions, HomeSkips, skip_homes
 from p2p_core.tpg.nodes import PlanNodes, build_nodes
+from p2p_core.tpg.restock import restock_times
 from p2p_core.tpg.schedule import Schedule, earliest_schedule
 from p2p_core.tpg.shortcut import ShortcutOptions, ShortcutResult, shortcut_critical
 
@@ -126,8 +127,7 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
                                  scheduler=options.scheduler, time_s=time.perf_counter() - began)
     margin = options.margin(plan)
     stats = PairStats()
-    restock = {f"supply:{s.id}": s.restock_s for s in task_plan.supply if s.station}
-    skips = skip_homes(plan, world, margin, options.home_skips, restock)
+    skips = skip_homes(plan, world, margin, options.home_skips, restock_times(task_plan))
     graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
     if graph is None and skips.skipped:
         skips = HomeSkips(list(plan.segments), visits=skips.visits)

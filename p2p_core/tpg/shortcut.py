@@ -11,7 +11,9 @@ limits, replaces it when
 3. none of its samples comes within the graph's margin of any node of the other arm that is
    not ordered before or after the transit (APEX-MR's rule: only nodes that may run at the
    same time matter);
-4. the graph rebuilt with it has no cycle and a shorter makespan.
+4. it does not bring a station's next pick before the operator's restock time, counted on
+   the picking arm's own time (:mod:`.restock`);
+5. the graph rebuilt with it has no cycle and a shorter makespan.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from p2p_core.tpg.collisions import PairStats, _pairs_near, _set_loads
 from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.moves import polyline_segment
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
+from p2p_core.tpg.restock import keeps_restock_times, restock_times
 from p2p_core.tpg.schedule import Schedule
 
 
@@ -64,6 +67,7 @@ def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWor
     segments = list(nodes.segments)
     replaced: dict[int, MotionSegment] = {}
     tried: set[int] = set(settled)
+    restock = restock_times(task_plan)
     start_makespan = schedule.makespan
     for _ in range(options.max_tries):
         candidates = [s for s in critical(nodes, schedule)
@@ -82,6 +86,8 @@ def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWor
             continue
         trial = list(segments)
         trial[index] = straight
+        if not keeps_restock_times(trial, restock):
+            continue
         rebuilt = rebuild(trial)
         if rebuilt is None or rebuilt[2].makespan >= schedule.makespan - options.min_gain_s:
             continue

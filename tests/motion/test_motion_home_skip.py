@@ -125,7 +125,7 @@ def _segment(index: int, skill: int, kind: str, duration: float,
 def test_a_station_is_picked_again_only_once_the_operator_has_refilled_it(
         restock: float, durations: list[float]) -> None:
     from p2p_core.artifacts.motion import Pose, SceneEvent
-    from p2p_core.tpg.restock import wait_for_restocks
+    from p2p_core.tpg.restock import keeps_restock_times, wait_for_restocks
 
     there = Pose(position_m=(0.4, 0.1, 0.1), quaternion_xyzw=(0.0, 0.0, 0.0, 1.0))
     take = SceneEvent(kind="attach", object="supply:0", key="design:0", arm=0,
@@ -145,3 +145,6 @@ def test_a_station_is_picked_again_only_once_the_operator_has_refilled_it(
     assert set(longer) <= set(standing)
     assert sum(durations) >= restock or longer  # waits only where the plan was too short
     assert gap <= max(restock, sum(durations)) + 1e-5  # and no longer than it must
+    times = {"supply:0": restock}
+    assert keeps_restock_times(timed, times)  # what a shortcut must not break
+    assert keeps_restock_times(segments, times) == (sum(durations) >= restock - 1e-6)
