@@ -41,8 +41,14 @@ class MilpParams(BaseModel):
     handoff_weight: float = Field(default=10.0, ge=0, description="rad per pair of "
                                   "consecutive steps where the arm picking the second brick "
                                   "places or supports the first (it cannot pick ahead)")
+    cost_balance_weight: float = Field(default=0.1, ge=0, description="per rad of "
+                                       "difference between the arms' summed choice costs "
+                                       "(their joint travel) over the whole plan")
     handover_penalty: float = Field(default=2.0, ge=0, description="rad added per handover")
     relay_penalty: float = Field(default=4.0, ge=0, description="rad added per relay")
+    approach_penalty: float = Field(default=30.0, ge=0, description="rad added to a place-up "
+                                    "or support-bottom whose approach box meets a brick "
+                                    "already on the plate")
     joint_weights: tuple[float, ...] | None = Field(
         default=None, description="weight of each joint in the L1 joint distance")
     prune_grasps: bool = Field(default=True, description="keep only the cheapest grasp of "
@@ -87,8 +93,8 @@ class MilpAllocator:
         return AllocationOptions(
             joint_weights=p.joint_weights,
             weights=Weights(p.balance_window, p.balance_weight, p.total_balance_weight,
-                            p.balance_formulation, p.handoff_weight),
-            penalties=Penalties(p.handover_penalty, p.relay_penalty),
+                            p.balance_formulation, p.handoff_weight, p.cost_balance_weight),
+            penalties=Penalties(p.handover_penalty, p.relay_penalty, p.approach_penalty),
             time_limit_s=p.time_limit_s,
             prune_grasps=p.prune_grasps,
             match_press=p.match_press,

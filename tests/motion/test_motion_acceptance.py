@@ -30,6 +30,8 @@ def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) ->
     plan, motion = moved.plan, moved.motion
     assert motion.found, motion.failure
     assert len(plan.avoided) == moved.reallocations
+    # the allocation's price on approaches from below foresaw what motion planning refused
+    assert moved.reallocations == 0
     tpg = stages.schedule(plan, motion)
     assert tpg.found, tpg.reason
     world = strict_backend().world(design)
@@ -40,10 +42,13 @@ def test_a_published_design_plans_and_its_schedule_checks_out(structure: str) ->
 
 
 def test_the_probe_reports_every_failing_skill_of_a_plan() -> None:
+    from p2p_core.config import load_config
     from p2p_plugins.motion_ompl import RRTConnectPlanner
 
     design = load_design(structure_path("apexmr_faucet_pedestal")).design
-    stages = Stages(planning_config(P2PConfig(), None))
+    # unpriced approaches from below: the faucet's first allocation then fails in motion
+    unpriced = load_config(None, overrides=["allocator.params.approach_penalty=0"])
+    stages = Stages(planning_config(unpriced, None))
     plan = stages.allocate(design, stages.sequence(design))
     world = stages.plugin("robot").world(design)
     motion = RRTConnectPlanner().plan(design, plan, world, 0)

@@ -32,7 +32,9 @@ def test_plan_json_keys_and_artifacts(tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_plan_reallocates_around_a_choice_motion_planning_fails_on(tmp_path: Path) -> None:
     out = tmp_path / "plan"
-    result = run_cli("plan", structure_path("apexmr_faucet_pedestal"), "--out", out, "--json")
+    # unpriced approaches from below, so that the first allocation fails in motion
+    result = run_cli("plan", structure_path("apexmr_faucet_pedestal"), "--out", out, "--json",
+                     "--set", "allocator.params.approach_penalty=0")
     assert result.code == 0, result.stderr
     data = json.loads(result.stdout)
     assert data["found"] is True and data["avoided_choices"] >= 1

@@ -287,3 +287,26 @@ def test_a_hold_the_next_step_needs_too_is_kept_not_taken_again(cell):
     released = [c for c in plan.skills if c.skill == "home" and c.arm == first.support_arm
                 and c.step in (j, j + 1)]
     assert [c.step for c in released] == [j + 1]
+
+
+def test_the_cost_balance_term_gives_the_cheap_picks_to_the_busier_arm():
+    """Two single supply bricks, one step per arm: both ways of sharing them out cost the
+    same in total; with ``cost_weight`` the MILP takes the one whose arms' totals are
+    closer (3 and 2 rad, not 1 and 4), in both formulations, and the total stays 5."""
+    from p2p_core.robotics.allocation.choices import PlaceChoice
+    from p2p_core.robotics.allocation.milp import Weights, solve_allocation
+
+    def per_arm(costs: dict[tuple[int, int], float], weights: Weights) -> list[float]:
+        place = [PlaceChoice(arm=arm, step=arm, supply=brick, grasp=0, transfer="none",
+                             pick_arm=arm, pick_grasp=0, cost=cost)
+                 for (arm, brick), cost in costs.items()]  # (arm, supply brick): cost
+        solution = solve_allocation(2, 2, [False, False], place, [], weights, 10.0)
+        assert solution.status == "optimal"
+        return [solution.place[step].cost for step in (0, 1)]
+
+    # without the term HiGHS breaks the first layout's tie the lopsided way (1 and 4)
+    layouts = [{(0, 0): 3.0, (0, 1): 1.0, (1, 0): 4.0, (1, 1): 2.0},
+               {(0, 0): 1.0, (0, 1): 3.0, (1, 0): 2.0, (1, 1): 4.0}]
+    for formulation in ("pairs", "windows"):
+        for costs in layouts:
+            assert per_arm(costs, Weights(cost_weight=0.1, formulation=formulation)) == [3.0, 2.0]

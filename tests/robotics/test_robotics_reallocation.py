@@ -200,3 +200,54 @@ def test_a_reallocation_from_remembered_chains_is_the_one_from_scratch(faucet, c
     assert first.model_dump(exclude=timing) == plan.model_dump(exclude=timing)
     assert remembered.feasible
     assert remembered.model_dump(exclude=timing) == scratch.model_dump(exclude=timing)
+
+
+def _blocked_approaches(plan: TaskPlan, design, sequence, cell) -> list[tuple[int, str, int]]:  # type: ignore[no-untyped-def]
+    """(step, skill, arm) of the holds from below whose approach joints put a link box
+    within the brick clearance of a brick already on the plate."""
+    import numpy as np
+
+    from p2p_core.robotics.allocation.obstruction import first_blocking_step, placed_boxes
+
+    placed = placed_boxes(design, sequence, plan.plate_offset_studs, cell.spec.plate)
+    blocked = []
+    for call in plan.skills:
+        if call.skill in ("place_up", "support_bottom"):
+            approach = np.array([call.waypoints[0].q_rad])
+            if first_blocking_step(cell.arms[call.arm], approach, placed,
+                                   cell.spec.skills.brick_clearance_m) <= call.step:
+                blocked.append((call.step, call.skill, call.arm))
+    return blocked
+
+
+def test_holds_from_below_whose_approach_meets_a_brick_are_priced_out(faucet, cell) -> None:  # type: ignore[no-untyped-def]
+    from p2p_core.robotics.allocation.choices import Penalties
+
+    design, sequence, plan = faucet
+    assert _blocked_approaches(plan, design, sequence, cell), "the unpriced plan has some"
+    priced = allocate(design, sequence, cell,
+                      AllocationOptions(penalties=Penalties(approach_below=30.0)))
+    assert priced.feasible, priced.reason
+    assert _blocked_approaches(priced, design, sequence, cell) == []
+    assert check_plan(priced, design, sequence, cell) == []
+
+
+def test_a_place_up_whose_own_press_is_blocked_below_takes_a_clear_held_cell(cell) -> None:  # type: ignore[no-untyped-def]
+    from p2p_core.config import P2PConfig
+    from p2p_core.robotics.allocation.choices import Penalties
+    from p2p_flows.cli.commands.plan import planning_config
+    from p2p_flows.stages import Stages
+
+    design = load_design(structure_path("apexmr_fish_high_pedestal")).design
+    sequence = Stages(planning_config(P2PConfig(), None)).sequence(design)
+    plain = allocate(design, sequence, cell)
+    priced = allocate(design, sequence, cell,
+                      AllocationOptions(penalties=Penalties(approach_below=30.0)))
+    blocked = _blocked_approaches(plain, design, sequence, cell)
+    ups = [step for step, skill, _ in blocked if skill == "place_up"]
+    assert ups, "the fish's own press of some place-up is reached only through bricks"
+    moved = [priced.steps[step] for step in ups if priced.steps[step].press_option is not None]
+    assert moved and all(plain.steps[s.step].press_option is None for s in moved)
+    assert not {(s.step, "place_up") for s in moved} & {
+        (step, skill) for step, skill, _ in _blocked_approaches(priced, design, sequence, cell)}
+    assert check_plan(priced, design, sequence, cell) == []

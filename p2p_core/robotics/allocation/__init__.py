@@ -174,6 +174,7 @@ def build_targets(design: BrickDesign, sequence: AssemblySequence, cell: Workcel
                       ChainTable(cell, weights, options.chain_memo))
     problem.relay_enabled = cell.spec.relay is not None
     problem.placed = placed_boxes(design, sequence, offset, cell.spec.plate)
+    problem.approach_penalty = options.penalties.approach_below
     request_targets(problem, geometry)
     return problem
 

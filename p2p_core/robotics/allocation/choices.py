@@ -53,6 +53,8 @@ class SupportChoice:
 class Penalties:
     handover: float = 2.0
     relay: float = 4.0
+    # a place-up or support-from-below whose approach comes near a brick on the plate
+    approach_below: float = 0.0
 
 
 def avoids_place(a: AvoidedChoice, c: PlaceChoice) -> bool:

@@ -66,6 +66,8 @@ class Weights:
     # per pair of consecutive steps whose second brick's picker is busy in the first
     # (placing or supporting): it cannot pick ahead while the other arm places
     handoff_weight: float = 0.0
+    # per rad of difference between the arms' summed column costs: their travel
+    cost_weight: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -170,6 +172,7 @@ class _Model:
         self.n_steps, self.n_arms, self.needs_support = n_steps, n_arms, needs_support
         self.weights, self.balanced = weights, n_arms > 1
         self.cost: list[float] = [c.cost for c in place] + [s.cost for s in support]
+        self.owner: list[int] = [c.arm for c in place] + [s.arm for s in support]
         self.integer: list[int] = [1] * len(self.cost)
         self.upper: list[float] = [1.0] * len(self.cost)
         self.rows = _Rows()
@@ -322,6 +325,14 @@ class _Model:
     def _total(self, work: WorkTerms) -> None:
         if self.balanced and self.weights.total_weight > 0:
             self._spread(self.weights.total_weight, work)
+        if self.balanced and self.weights.cost_weight > 0:
+            self._spread(self.weights.cost_weight, self._travel)
+
+    def _travel(self, arm: int) -> list[tuple[int, float]]:
+        """The arm's summed costs of its place and support columns (a handover's pick is
+        counted with its placing arm's column, as the column's cost holds it)."""
+        n_choices = len(self.owner)
+        return [(col, self.cost[col]) for col in range(n_choices) if self.owner[col] == arm]
 
 
 def _in_window(work: Callable[[int, range], list[tuple[int, float]]], steps: range, arm: int

@@ -100,6 +100,7 @@ class Problem:
     stations: frozenset[int] = frozenset()  # supply slots restocked after every pick
     relay_enabled: bool = False
     placed: PlacedBoxes | None = None  # the design's bricks, for chains posed off the design
+    approach_penalty: float = 0.0  # rad, see :meth:`approach_cost`
     _arrays: CostArrays | None = None
     _blocking: dict[tuple[int, Hashable], int] = field(default_factory=dict)
 
@@ -131,6 +132,24 @@ class Problem:
                 self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
         return usable_at(self._blocking[(arm, key)], step)
 
+    def approach_cost(self, arm: int, key: Hashable, step: int) -> float:
+        """:attr:`approach_penalty` where the chain's approach (its first configuration)
+        comes within the brick clearance of a brick already on the plate at ``step``, else 0.
+
+        Meant for the holds from below (place-up, support-bottom): their tool comes up
+        under the structure, and an approach box that meets a brick there predicted every
+        such motion failure on the shared designs. Link boxes are axis-aligned, so never
+        smaller than the shapes: a cost, not a rule, and the motion planner still decides."""
+        if self.approach_penalty <= 0 or self.placed is None:
+            return 0.0
+        if (arm, ("approach", key)) not in self._blocking:
+            result = self.table.get(arm, key)
+            self._blocking[(arm, ("approach", key))] = first_blocking_step(
+                self.cell.arms[arm], result.q[:1], self.placed,
+                self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
+        blocked = not usable_at(self._blocking[(arm, ("approach", key))], step)
+        return self.approach_penalty if blocked else 0.0
+
     def can_pick(self, arm: int, supply: int) -> bool:
         """Whether ``arm`` can pick that supply brick with a grasp some step places with."""
         return bool(self.arrays().can_pick(arm)[supply])
@@ -139,6 +158,11 @@ class Problem:
         if self._arrays is None:
             self._arrays = self._build_arrays()
         return self._arrays
+
+    def _below_cost(self, arm: int, key: Hashable, step: int, from_below: bool) -> float:
+        cost = self.table.cost(arm, key)
+        return cost + self.approach_cost(arm, key, step) if from_below and cost < np.inf \
+            else cost
 
     def _build_arrays(self) -> CostArrays:
         n_steps, n_supply = len(self.steps), len(self.supply)
@@ -149,10 +173,12 @@ class Problem:
             support = np.full((n_steps, N_SIDES), np.inf)
             for spec in self.steps:
                 for g in spec.grasps:
-                    place[spec.step, g.id] = cost(arm, ("place", spec.step, g.id))
+                    place[spec.step, g.id] = self._below_cost(
+                        arm, ("place", spec.step, g.id), spec.step, spec.skill == "place_up")
                 if spec.support is not None:
-                    support[spec.step] = [cost(arm, ("support", spec.step, side))
-                                          for side in range(N_SIDES)]
+                    support[spec.step] = [self._below_cost(
+                        arm, ("support", spec.step, side), spec.step,
+                        spec.support.kind == "bottom") for side in range(N_SIDES)]
             pick = np.full((n_supply, N_GRASP_SLOTS), np.inf)
             for index, (_, pose) in enumerate(self.supply):
                 for g in part_grasps(*pose.part):

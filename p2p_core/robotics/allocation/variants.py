@@ -34,9 +34,13 @@ def choose_variants(problem: Problem, place: list[PlaceChoice],
             chosen.append(spec)
             continue
         mine = [c for c in place if c.step == spec.step]
-        costs = [variant_cost(problem, spec, v, mine, avoid) for v in range(len(spec.variants))]
-        # the sequence's own press while it can be done; else the cheapest other held cell
-        best = 0 if np.isfinite(costs[0]) else int(np.argmin(costs))
+        # a column whose approach from below meets a brick (Problem.approach_cost) is the
+        # last resort: first the variants without one
+        clear = [c for c in mine
+                 if not problem.approach_cost(c.arm, ("place", spec.step, c.grasp), spec.step)]
+        best = _preferred(problem, spec, clear, avoid)
+        if best is None:
+            best = _preferred(problem, spec, mine, avoid) or 0
         grasps, support = spec.variants[best]
         ids = {g.id for g in grasps}
         kept = [c for c in kept if c.step != spec.step or c.grasp in ids]
@@ -50,6 +54,17 @@ def choose_variants(problem: Problem, place: list[PlaceChoice],
     problem.steps = chosen
     problem._arrays = None
     return kept
+
+
+def _preferred(problem: Problem, spec: StepSpec, columns: list[PlaceChoice],
+               avoid: tuple[AvoidedChoice, ...]) -> int | None:
+    """The sequence's own press while these columns can do it; else the cheapest other
+    held cell; None where they can do none."""
+    costs = [variant_cost(problem, spec, v, columns, avoid) for v in range(len(spec.variants))]
+    if np.isfinite(costs[0]):
+        return 0
+    best = int(np.argmin(costs))
+    return best if np.isfinite(costs[best]) else None
 
 
 def variant_cost(problem: Problem, spec: StepSpec, variant: int, columns: list[PlaceChoice],
