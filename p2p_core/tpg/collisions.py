@@ -115,18 +115,29 @@ def _whole(boxes: Array) -> Array:
     return np.concatenate([boxes[..., :3].min(axis=-2), boxes[..., 3:].max(axis=-2)], axis=-1)
 
 
-def _pairs_near(a: Array, b: Array, margin: float, budget: int = 4_000_000) -> Array:
+def _arms_near(a: Array, b: Array, margin: float) -> Array:
+    """``(U, V)``: node pairs whose boxes around the whole arm come within ``margin``."""
+    return boxes_overlap(_whole(a)[:, None], _whole(b)[None], margin)
+
+
+def _bodies_near(a: Array, b: Array, ia: Array, ib: Array, margin: float,
+                 budget: int = 4_000_000) -> Array:
+    """``(P,)``: whether some body of node ``a[ia[p]] (B, 6)`` comes within ``margin`` of
+    some body of node ``b[ib[p]]``, gathered in chunks of at most ``budget`` body pairs."""
+    out = np.zeros(len(ia), dtype=bool)
+    step = max(1, budget // max(1, a.shape[1] * b.shape[1]))
+    for start in range(0, len(ia), step):
+        part = slice(start, start + step)
+        out[part] = _overlap(a[ia[part]], b[ib[part]], margin)
+    return out
+
+
+def _pairs_near(a: Array, b: Array, margin: float) -> Array:
     """``(U, V)``: node pairs whose bodies come within ``margin``. The boxes around each
     node's whole arm go first; bodies are compared only for the node pairs that pass."""
-    whole_a = np.concatenate([a[..., :3].min(axis=1), a[..., 3:].max(axis=1)], axis=-1)
-    whole_b = np.concatenate([b[..., :3].min(axis=1), b[..., 3:].max(axis=1)], axis=-1)
-    coarse = boxes_overlap(whole_a[:, None], whole_b[None], margin)
-    out = np.zeros(coarse.shape, dtype=bool)
-    us, vs = np.nonzero(coarse)
-    step = max(1, budget // max(1, a.shape[1] * b.shape[1]))
-    for start in range(0, len(us), step):
-        cu, cv = us[start:start + step], vs[start:start + step]
-        out[cu, cv] = _overlap(a[cu], b[cv], margin)
+    out = _arms_near(a, b, margin)
+    us, vs = np.nonzero(out)
+    out[us, vs] = _bodies_near(a, b, us, vs, margin)
     return out
 
 
@@ -213,23 +224,27 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
     v_idx = np.flatnonzero(near_j)
     if v_idx.size == 0:
         return []
-    near = _pairs_near(boxes.boxes[i][u_idx], box_j[v_idx], margin)  # (U, V)
+    near = _arms_near(boxes.boxes[i][u_idx], box_j[v_idx], margin)  # (U, V)
     near &= ~seen_side_by_side(nodes, i, j, u_idx, v_idx + first)
     stats.candidate_pairs += int(near.sum())
     if not near.any():
         return []
     # For each v only the latest colliding u matters, and only if it beats the edges so far:
     # every v's candidates are searched from the latest down, in waves of growing size.
-    columns = [np.asarray(u_idx[np.flatnonzero(near[:, c])][::-1]) for c in range(len(v_idx))]
     v_nodes_all = v_idx + first
+    columns = _Candidates([np.asarray(u_idx[np.flatnonzero(near[:, c])][::-1])
+                           for c in range(len(v_idx))],
+                          boxes.boxes[i], boxes.boxes[j], v_nodes_all, margin)
     latest = np.full(len(v_idx), -1, dtype=int)
     done = np.zeros(len(v_idx), dtype=bool)
     position = np.zeros(len(v_idx), dtype=int)
     for width in WAVES:
         floor = _floors(latest, done, before[v_nodes_all])
+        open_columns = np.flatnonzero(~done)
+        columns.refine({int(c): int(position[c]) + width for c in open_columns}, floor)
         batch_u, batch_c = [], []
-        for c in np.flatnonzero(~done):
-            candidates = columns[c][position[c]:position[c] + width]
+        for c in open_columns:
+            candidates = columns.fine[c][position[c]:position[c] + width]
             candidates = candidates[candidates >= floor[c]]
             if candidates.size == 0:
                 done[c] = True
@@ -248,7 +263,7 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
                 done[c] = True
             else:
                 position[c] += width
-                if position[c] >= len(columns[c]):
+                if position[c] >= len(columns.fine[c]) and columns.exhausted(c):
                     done[c] = True
     edges: list[Edge] = []
     running = -1
@@ -260,6 +275,51 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
             edges.append(Edge(i, source, j, v, "collision"))
             running = source
     return edges
+
+
+class _Candidates:
+    """Each v's candidate u's, latest first: pairs whose whole-arm boxes come near, refined
+    to pairs whose bodies do (``fine``) only as far down as the search asks. Most v's are
+    decided by one of their first few candidates, so most body comparisons are never made;
+    the search sees the same body-near candidates in the same order either way."""
+
+    FIRST = 16  # whole-arm candidates refined at a time, at least
+
+    def __init__(self, coarse: list[Array], box_u: Array, box_v: Array, v_nodes: Array,
+                 margin: float):
+        self.coarse, self.box_u, self.box_v = coarse, box_u, box_v
+        self.v_nodes, self.margin = v_nodes, margin
+        self.fine = [np.zeros(0, dtype=int) for _ in coarse]
+        self.refined = np.zeros(len(coarse), dtype=int)  # coarse candidates looked at
+
+    def exhausted(self, c: int) -> bool:
+        return bool(self.refined[c] >= len(self.coarse[c]))
+
+    def refine(self, wanted: dict[int, int], floor: Array) -> None:
+        """Refine until column ``c`` has ``wanted[c]`` body-near candidates, or no more
+        at or above its ``floor`` (lower ones can no longer matter)."""
+        chunk = dict.fromkeys(wanted, self.FIRST)
+        while True:
+            us, cs = [], []
+            for c, count in wanted.items():
+                if len(self.fine[c]) >= count or self.exhausted(c):
+                    continue
+                start = int(self.refined[c])
+                part = self.coarse[c][start:start + max(chunk[c], 2 * (count - len(self.fine[c])))]
+                self.refined[c] = start + len(part)
+                part = part[part >= floor[c]]
+                if part.size < self.refined[c] - start:  # the rest lies below the floor
+                    self.refined[c] = len(self.coarse[c])
+                chunk[c] *= 2
+                us.append(part)
+                cs.append(np.full(part.size, c))
+            if not us:
+                return
+            u, c_of = np.concatenate(us), np.concatenate(cs)
+            close = _bodies_near(self.box_u, self.box_v, u, self.v_nodes[c_of], self.margin)
+            for c in np.unique(c_of):
+                rows = c_of == c
+                self.fine[c] = np.concatenate([self.fine[c], u[rows & close]])
 
 
 def _floors(latest: Array, done: Array, before: Array) -> Array:

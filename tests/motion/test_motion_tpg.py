@@ -10,7 +10,13 @@ from motion_cases import backend, planned, scheduled, strict_backend
 
 from p2p_core.artifacts import TemporalPlanGraph
 from p2p_core.protocols import PlanScheduler
-from p2p_core.tpg.collisions import _overlap, _pairs_near, _single_precision, seen_side_by_side
+from p2p_core.tpg.collisions import (
+    _Candidates,
+    _overlap,
+    _pairs_near,
+    _single_precision,
+    seen_side_by_side,
+)
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
 from p2p_core.tpg.nodes import ArmNodes, NodeLoad, PlanNodes
 from p2p_core.tpg.verify import verify_execution
@@ -46,6 +52,36 @@ def test_the_broad_phase_agrees_with_every_body_pair(seed: int, pairs: int, bodi
     near = _pairs_near(a, b, margin)
     assert near.shape == (pairs, pairs)
     assert np.diag(near).tolist() == naive
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31), n_u=st.integers(1, 60), n_v=st.integers(1, 6),
+       wants=st.lists(st.integers(1, 40), min_size=1, max_size=4),
+       floor=st.integers(-1, 60))
+def test_candidates_refined_on_demand_are_the_body_near_ones_in_order(
+        seed: int, n_u: int, n_v: int, wants: list[int], floor: int) -> None:
+    """However far the search asks, each v's refined candidates are exactly the first of
+    its body-near u's (latest first) at or above the floor, as if all were refined at once."""
+    rng = np.random.default_rng(seed)
+
+    def boxes(n: int) -> np.ndarray:
+        lo = rng.uniform(0, 1, (n, 3, 3))
+        return np.concatenate([lo, lo + rng.uniform(0, 0.3, (n, 3, 3))], axis=-1)
+
+    box_u, box_v, margin = boxes(n_u), boxes(n_v), 0.02
+    near = _pairs_near(box_u, box_v, margin)
+    coarse = [np.arange(n_u)[::-1] for _ in range(n_v)]  # every u a whole-arm candidate
+    candidates = _Candidates(coarse, box_u, box_v, np.arange(n_v), margin)
+    floors = np.full(n_v, floor)
+    for count in sorted(wants):
+        candidates.refine(dict.fromkeys(range(n_v), count), floors)
+        for v in range(n_v):
+            expected = [u for u in range(n_u - 1, -1, -1) if near[u, v] and u >= floor]
+            got = candidates.fine[v].tolist()
+            assert got == expected[:len(got)]  # a prefix, in order
+            assert len(got) >= min(count, len(expected))
+            if len(got) < count:
+                assert candidates.exhausted(v)
 
 
 def test_cycle_is_detected() -> None:
