@@ -6,6 +6,7 @@ choice (arm, step, grasp). The model (APEX-MR's, with a load-balance term per sl
 
     minimise   sum c x + sum s y + w_win sum_k (zmax_k - zmin_k) + w_all (Zmax - Zmin)
                + w_hand sum_j [the arm picking step j+1's brick places or supports step j]
+               + w_cost (Cmax - Cmin)   C_i: the summed costs of arm i's columns
     subject to sum_{i,t,g} x_ijtg = 1                    every step j placed by one arm
                sum_{t,g} x_ijtg + sum_g y_ijg <= 1      an arm never places and supports j
                sum_{i,g} y_ijg = S_j                     S_j = 1 where the sequence asks
