@@ -279,9 +279,10 @@ def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i:
 
 class _Candidates:
     """Each v's candidate u's, latest first: pairs whose whole-arm boxes come near, refined
-    to pairs whose bodies do (``fine``) only as far down as the search asks. Most v's are
-    decided by one of their first few candidates, so most body comparisons are never made;
-    the search sees the same body-near candidates in the same order either way."""
+    to pairs whose bodies do (``fine``) only as far down as the search asks. Many v's are
+    decided by one of their first few candidates, so their other body comparisons are never
+    made (on the fish a quarter of them); the search sees the same body-near candidates in
+    the same order either way."""
 
     FIRST = 16  # whole-arm candidates refined at a time, at least
 
