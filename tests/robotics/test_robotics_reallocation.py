@@ -251,3 +251,38 @@ def test_a_place_up_whose_own_press_is_blocked_below_takes_a_clear_held_cell(cel
     assert not {(s.step, "place_up") for s in moved} & {
         (step, skill) for step, skill, _ in _blocked_approaches(priced, design, sequence, cell)}
     assert check_plan(priced, design, sequence, cell) == []
+
+
+def test_a_confirmed_blocked_approach_leaves_its_flagged_siblings_out(faucet, cell) -> None:  # type: ignore[no-untyped-def]
+    """Once motion planning confirms a flagged approach from below at a step, every hold
+    from below of that step the test flags is left out in the same round (either arm),
+    the others stay; with the price off the test is not trusted."""
+    from p2p_core.robotics.allocation import build_targets
+    from p2p_core.robotics.allocation.choices import Penalties, confirmed_blocks, support_choices
+    from p2p_core.robotics.allocation.problem import Geometry
+
+    design, sequence, plan = faucet
+    step, _, arm = _blocked_approaches(plan, design, sequence, cell)[0]
+    held = next(s for s in plan.steps if s.step == step)
+    failed = (AvoidedChoice(step=step, arm=arm, kind="support", grasp=held.support_grasp,
+                            reason="waypoint approach is in collision"),)
+    options = AllocationOptions(penalties=Penalties(approach_below=30.0))
+    problem = build_targets(design, sequence, cell, plan.plate_offset_studs, options,
+                            Geometry(cell))
+
+    def holds(avoid: tuple[AvoidedChoice, ...]) -> set[tuple[int, int]]:
+        return {(c.arm, c.side) for c in support_choices(problem, False, avoid)
+                if c.step == step}
+
+    def flagged(arm: int, side: int) -> bool:
+        return bool(problem.approach_cost(arm, ("support", step, side), step))
+
+    every = holds(())
+    blocked = {h for h in every if flagged(*h)}
+    assert len(blocked) >= 2 and {a for a, _ in blocked} == {0, 1}  # siblings on both arms
+    assert confirmed_blocks(problem, failed) == {("support", step)}
+    assert holds(failed) == every - blocked and holds(failed)
+
+    problem.approach_penalty = 0.0
+    assert confirmed_blocks(problem, failed) == set()
+    assert holds(failed) == every - {(arm, held.support_grasp // 7)}

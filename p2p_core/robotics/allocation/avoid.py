@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from p2p_core.artifacts.motion import MotionPlan
 from p2p_core.artifacts.taskplan import AvoidedChoice, SkillCall, StepIssue, TaskPlan
-from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice
+from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice, confirmed_blocks
 from p2p_core.robotics.allocation.problem import Problem
 
 
@@ -104,16 +104,19 @@ def avoided_issues(problem: Problem, place: list[PlaceChoice], support: list[Sup
     """Steps left with no way to place (or hold) them once the avoided choices are out."""
     placed = {c.step for c in place}
     held = {s.step for s in support}
+    blocked = confirmed_blocks(problem, avoid)
     issues = []
     for spec in problem.steps:
         missing = ("place" if spec.step not in placed else
                    "support" if spec.support is not None and spec.step not in held else "")
         if missing:
             mine = sum(a.step == spec.step for a in avoid)
+            also = (", and the other holds from below whose approach meets a brick as that "
+                    "failure's did" if (missing, spec.step) in blocked else "")
             issues.append(StepIssue(step=spec.step, brick=spec.brick, reason=(
                 f"step {spec.step} (brick {spec.brick}): no way left to {missing} it once the "
                 f"{len(avoid)} choices motion planning failed on are left out ({mine} of them "
-                "for this step; TaskPlan.avoided has each failure)")))
+                f"for this step; TaskPlan.avoided has each failure){also}")))
     return issues
 
 

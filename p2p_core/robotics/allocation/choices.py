@@ -76,6 +76,32 @@ def avoids_support(a: AvoidedChoice, s: SupportChoice) -> bool:
             and (a.grasp is None or s.side * 7 == a.grasp))
 
 
+def confirmed_blocks(problem: Problem, avoid: tuple[AvoidedChoice, ...]
+                     ) -> set[tuple[str, int]]:
+    """``(kind, step)`` of the holds from below that motion planning failed on where the
+    allocation's approach test had flagged them (:meth:`Problem.approach_cost`): once it
+    was right there, it is trusted for that step's other holds of the kind, so the
+    re-allocation leaves them all out at once instead of one round each."""
+    specs = {spec.step: spec for spec in problem.steps}
+    found: set[tuple[str, int]] = set()
+    for a in avoid:
+        spec = specs.get(a.step)
+        if spec is None or a.grasp is None or not _from_below(spec, a.kind):
+            continue
+        key = ("support", a.step, a.grasp // 7) if a.kind == "support" else (
+            "place", a.step, a.grasp)
+        if problem.table.cost(a.arm, key) < np.inf and problem.approach_cost(a.arm, key,
+                                                                             a.step):
+            found.add((a.kind, a.step))
+    return found
+
+
+def _from_below(spec: StepSpec, kind: str) -> bool:
+    if kind == "place":
+        return spec.skill == "place_up"
+    return kind == "support" and spec.support is not None and spec.support.kind == "bottom"
+
+
 def place_choices(problem: Problem, penalties: Penalties, prune: bool,
                   avoid: tuple[AvoidedChoice, ...] = ()) -> list[PlaceChoice]:
     """The MILP's place columns; with ``prune`` only the cheapest grasp per (arm, step,
@@ -94,6 +120,7 @@ def place_choices(problem: Problem, penalties: Penalties, prune: bool,
     relays = {(arm, part): _best_giver(problem, arrays, arm, part, t, "relay")
               for arm in range(problem.n_arms) for part, t in parts.items()}
     choices: list[PlaceChoice] = []
+    blocked = confirmed_blocks(problem, avoid)
     for spec in problem.steps:
         supply = parts.get(spec.pose.part)
         if supply is None:
@@ -110,6 +137,9 @@ def place_choices(problem: Problem, penalties: Penalties, prune: bool,
             columns = _columns(spec, arm, supply, grasps, table, prune and not mine)
             if mine:
                 columns = [c for c in columns if not any(avoids_place(a, c) for a in mine)]
+                if ("place", spec.step) in blocked:
+                    columns = [c for c in columns if not problem.approach_cost(
+                        arm, ("place", spec.step, c.grasp), spec.step)]
                 columns = _cheapest_per_supply(columns) if prune else columns
             choices += columns
     return choices
@@ -268,6 +298,7 @@ def support_choices(problem: Problem, prune: bool, avoid: tuple[AvoidedChoice, .
                     ) -> list[SupportChoice]:
     arrays = problem.arrays()
     choices = []
+    blocked = confirmed_blocks(problem, avoid)
     for spec in problem.steps:
         if spec.support is None:
             continue
@@ -276,6 +307,9 @@ def support_choices(problem: Problem, prune: bool, avoid: tuple[AvoidedChoice, .
             found = [SupportChoice(arm, spec.step, side, float(costs[side]))
                      for side in range(N_SIDES) if np.isfinite(costs[side])]
             found = [c for c in found if not any(avoids_support(a, c) for a in avoid)]
+            if ("support", spec.step) in blocked:
+                found = [c for c in found if not problem.approach_cost(
+                    arm, ("support", spec.step, c.side), spec.step)]
             if prune and found:
                 found = [min(found, key=lambda c: c.cost)]
             choices += found
