@@ -86,20 +86,13 @@ def confirmed_blocks(problem: Problem, avoid: tuple[AvoidedChoice, ...]
     found: set[tuple[str, int]] = set()
     for a in avoid:
         spec = specs.get(a.step)
-        if spec is None or a.grasp is None or not _from_below(spec, a.kind):
+        if spec is None or a.grasp is None or not spec.held_from_below(a.kind):
             continue
         key = ("support", a.step, a.grasp // 7) if a.kind == "support" else (
             "place", a.step, a.grasp)
-        if problem.table.cost(a.arm, key) < np.inf and problem.approach_cost(a.arm, key,
-                                                                             a.step):
+        if problem.approach_cost(a.arm, key, a.step):
             found.add((a.kind, a.step))
     return found
-
-
-def _from_below(spec: StepSpec, kind: str) -> bool:
-    if kind == "place":
-        return spec.skill == "place_up"
-    return kind == "support" and spec.support is not None and spec.support.kind == "bottom"
 
 
 def place_choices(problem: Problem, penalties: Penalties, prune: bool,

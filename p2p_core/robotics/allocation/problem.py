@@ -71,6 +71,13 @@ class StepSpec:
     def support_cell(self) -> tuple[int, int, int] | None:
         return None if self.support is None else (self.support.x, self.support.y, self.support.z)
 
+    def held_from_below(self, kind: str) -> bool:
+        """Whether this step's ``kind`` of hold (``place`` or ``support``) comes up from
+        under the structure: a place-up, a support-bottom."""
+        if kind == "place":
+            return self.skill == "place_up"
+        return kind == "support" and self.support is not None and self.support.kind == "bottom"
+
 
 @dataclass
 class CostArrays:
@@ -125,30 +132,34 @@ class Problem:
         (:mod:`.obstruction`; always true without :attr:`placed`)."""
         if self.placed is None:
             return True
-        if (arm, key) not in self._blocking:
-            result = self.table.get(arm, key)
-            self._blocking[(arm, key)] = first_blocking_step(
-                self.cell.arms[arm], result.q, self.placed,
-                self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
-        return usable_at(self._blocking[(arm, key)], step)
+        return usable_at(self._first_blocking(arm, key, approach_only=False), step)
 
     def approach_cost(self, arm: int, key: Hashable, step: int) -> float:
         """:attr:`approach_penalty` where the chain's approach (its first configuration)
-        comes within the brick clearance of a brick already on the plate at ``step``, else 0.
+        comes within the brick clearance of a brick already on the plate at ``step``, else 0
+        (also for a chain not solved).
 
         Meant for the holds from below (place-up, support-bottom): their tool comes up
         under the structure, and an approach box that meets a brick there predicted every
         such motion failure on the shared designs. Link boxes are axis-aligned, so never
         smaller than the shapes: a cost, not a rule, and the motion planner still decides."""
-        if self.approach_penalty <= 0 or self.placed is None:
+        if self.approach_penalty <= 0 or self.placed is None \
+                or self.table.cost(arm, key) == np.inf:
             return 0.0
-        if (arm, ("approach", key)) not in self._blocking:
-            result = self.table.get(arm, key)
-            self._blocking[(arm, ("approach", key))] = first_blocking_step(
-                self.cell.arms[arm], result.q[:1], self.placed,
-                self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
-        blocked = not usable_at(self._blocking[(arm, ("approach", key))], step)
+        blocked = not usable_at(self._first_blocking(arm, key, approach_only=True), step)
         return self.approach_penalty if blocked else 0.0
+
+    def _first_blocking(self, arm: int, key: Hashable, approach_only: bool) -> int:
+        """The first step a brick blocks the chain at (all its configurations, or only its
+        approach), worked out once."""
+        assert self.placed is not None
+        remembered = (arm, ("approach", key) if approach_only else key)
+        if remembered not in self._blocking:
+            result = self.table.get(arm, key)
+            self._blocking[remembered] = first_blocking_step(
+                self.cell.arms[arm], result.q[:1] if approach_only else result.q,
+                self.placed, self.cell.spec.skills.brick_clearance_m) if result.ok else NEVER
+        return self._blocking[remembered]
 
     def can_pick(self, arm: int, supply: int) -> bool:
         """Whether ``arm`` can pick that supply brick with a grasp some step places with."""
@@ -161,8 +172,7 @@ class Problem:
 
     def _below_cost(self, arm: int, key: Hashable, step: int, from_below: bool) -> float:
         cost = self.table.cost(arm, key)
-        return cost + self.approach_cost(arm, key, step) if from_below and cost < np.inf \
-            else cost
+        return cost + self.approach_cost(arm, key, step) if from_below else cost
 
     def _build_arrays(self) -> CostArrays:
         n_steps, n_supply = len(self.steps), len(self.supply)
@@ -174,11 +184,12 @@ class Problem:
             for spec in self.steps:
                 for g in spec.grasps:
                     place[spec.step, g.id] = self._below_cost(
-                        arm, ("place", spec.step, g.id), spec.step, spec.skill == "place_up")
+                        arm, ("place", spec.step, g.id), spec.step,
+                        spec.held_from_below("place"))
                 if spec.support is not None:
                     support[spec.step] = [self._below_cost(
                         arm, ("support", spec.step, side), spec.step,
-                        spec.support.kind == "bottom") for side in range(N_SIDES)]
+                        spec.held_from_below("support")) for side in range(N_SIDES)]
             pick = np.full((n_supply, N_GRASP_SLOTS), np.inf)
             for index, (_, pose) in enumerate(self.supply):
                 for g in part_grasps(*pose.part):
