@@ -46,7 +46,14 @@ from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.motion.scene import Scene, SceneTracker, box_from_artifact
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.spatial import Array
-from p2p_core.tpg.moves import polyline_duration, polyline_segment, resting_segment
+from p2p_core.tpg.moves import (
+    polyline_duration,
+    polyline_segment,
+    resting_segment,
+    segment_end,
+    segment_samples,
+    segment_start,
+)
 from p2p_core.tpg.restock import wait_for_restocks
 
 
@@ -106,8 +113,8 @@ def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
         segment = result.segments[index]
         for event in segment.events:
             tracker.apply(event)
-        q[segment.arm] = _last(segment)
-        planned[segment.arm] = _last(segments[index])
+        q[segment.arm] = segment_end(segment)
+        planned[segment.arm] = segment_end(segments[index])
     for k, waiting in wait_for_restocks(result.segments, result.onward,
                                         restock_s or {}).items():
         result.saved_s -= waiting.duration_s - result.segments[k].duration_s
@@ -144,7 +151,7 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
     """``other_as_planned``: the other arm stands where it stood in the plan as planned
     (no skip of its own has moved it), so the planner's checks of the home transit hold."""
     home, onward = segments[visit.home], segments[visit.onward]
-    start, goal = _first(home), _last(onward)
+    start, goal = segment_start(home), segment_end(onward)
     before = _duration(segments, visit)
     trial = list(segments)
     for k in visit.dwells:
@@ -153,7 +160,7 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
     trial[visit.onward] = resting_segment(onward, goal, 0.0, "already here: the way home "
                                           "was skipped")
     ways = [np.asarray([start, goal])]
-    ways += [np.asarray([start, _along(_samples(home), f), goal])
+    ways += [np.asarray([start, _along(segment_samples(home), f), goal])
              for f in options.via_fractions]
     timed = sorted((polyline_duration(plan, home.arm, w), k) for k, w in enumerate(ways))
     ways = [ways[k] for duration, k in timed if duration < before - options.min_gain_s]
@@ -171,7 +178,7 @@ def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
                                  "straight to the next skill, home skipped" if len(way) == 2
                                  else "to the next skill, part of the way home first; home "
                                  "skipped")
-        unchecked = _unchecked(home, moved, way) if other_as_planned else _samples(moved)
+        unchecked = _unchecked(home, moved, way) if other_as_planned else segment_samples(moved)
         if _pairs_clear(world, home.arm, unchecked, q[1 - home.arm], margin):
             trial[visit.home] = moved
             return trial
@@ -183,7 +190,7 @@ def _unchecked(home: MotionSegment, moved: MotionSegment, way: Array) -> Array:
     standing where it stood: all of them, but where the home transit was straight and the
     way starts along it (to a via point), the planner checked that first piece already
     (continuously, at its own margin, which the graph accepts for such rest pairs)."""
-    samples = _samples(moved)
+    samples = segment_samples(moved)
     if home.pieces > 1 or len(way) < 3:
         return samples
     via = int(np.argmin(np.abs(samples - way[1]).max(axis=1)))
@@ -213,7 +220,7 @@ def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment
         if not run:
             return True
         world.set_scene(_loaded(tracker, q, run[0]))
-        samples = np.concatenate([_samples(s) for s in run])
+        samples = np.concatenate([segment_samples(s) for s in run])
         run.clear()
         return _pairs_clear(world, other, samples, goal, margin)
 
@@ -260,21 +267,6 @@ def _along(path: Array, fraction: float) -> Array:
     share = 0.0 if lengths[k] <= 0 else (target - reach[k]) / lengths[k]
     point: Array = path[k] + share * (path[k + 1] - path[k])
     return point
-
-
-def _samples(segment: MotionSegment) -> Array:
-    assert segment.trajectory is not None
-    return np.asarray(segment.trajectory.positions, dtype=float)
-
-
-def _first(segment: MotionSegment) -> Array:
-    first: Array = _samples(segment)[0]
-    return first
-
-
-def _last(segment: MotionSegment) -> Array:
-    last: Array = _samples(segment)[-1]
-    return last
 
 
 def _duration(segments: list[MotionSegment], visit: _Visit) -> float:

@@ -65,6 +65,22 @@ def resting_segment(segment: MotionSegment, q: Array, duration_s: float,
     return with_samples(segment, np.array([0.0, duration_s]), np.stack([q, q]), 1, message)
 
 
+def segment_samples(segment: MotionSegment) -> Array:
+    """The segment's joints at every sample ``(k, n)``."""
+    assert segment.trajectory is not None
+    return np.asarray(segment.trajectory.positions, dtype=float)
+
+
+def segment_start(segment: MotionSegment) -> Array:
+    start: Array = segment_samples(segment)[0]
+    return start
+
+
+def segment_end(segment: MotionSegment) -> Array:
+    end: Array = segment_samples(segment)[-1]
+    return end
+
+
 def with_samples(segment: MotionSegment, times: Array, positions: Array, pieces: int,
                  message: str) -> MotionSegment:
     trajectory = segment.trajectory

@@ -12,11 +12,9 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-import numpy as np
-
 from p2p_core.artifacts.motion import MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
-from p2p_core.tpg.moves import resting_segment
+from p2p_core.tpg.moves import resting_segment, segment_end
 
 ROUNDING_S = 1e-6  # the schedule rounds times to the microsecond
 
@@ -70,8 +68,6 @@ def _gaps(segments: list[MotionSegment], restock_s: dict[str, float]
 
 
 def _waiting(segment: MotionSegment, extra_s: float) -> MotionSegment:
-    assert segment.trajectory is not None
-    still = np.asarray(segment.trajectory.positions[-1], dtype=float)
-    return resting_segment(segment, still, segment.duration_s + extra_s,
+    return resting_segment(segment, segment_end(segment), segment.duration_s + extra_s,
                            "waits for the operator to restock a station (its home visit was "
                            "skipped)")
