@@ -204,9 +204,11 @@ class Arm:
         result: Array = np.matmul(self.base, self.chain.fk(q))
         return result
 
-    def ik_world(self, targets: Array, q_ref: Array, *, exhaustive: bool = True) -> IKBatch:
+    def ik_world(self, targets: Array, q_ref: Array, *, exhaustive: bool = True,
+                 reference_only: bool = False) -> IKBatch:
         local = np.matmul(self.base_inverse, targets)
-        return self.solver.solve_batch(local, q_ref, exhaustive=exhaustive)
+        return self.solver.solve_batch(local, q_ref, exhaustive=exhaustive,
+                                       reference_only=reference_only)
 
     def shape_links(self) -> tuple[str, ...]:
         """The link of each checked shape, in the order of :meth:`shape_lowest_points`."""

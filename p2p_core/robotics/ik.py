@@ -86,13 +86,17 @@ class IKSolver:
         batch = self.solve_batch(target[None], np.asarray(q_ref, dtype=float)[None])
         return batch.result(0, self.tolerance)
 
-    def solve_batch(self, targets: Array, q_ref: Array, *, exhaustive: bool = True) -> IKBatch:
+    def solve_batch(self, targets: Array, q_ref: Array, *, exhaustive: bool = True,
+                    reference_only: bool = False) -> IKBatch:
         """Solve ``targets (N, 4, 4)`` near ``q_ref (N, n)`` (or one ``(n,)`` for all).
 
         The reference itself is always the first seed. ``exhaustive`` then runs every other
         seed for every pose and keeps the nearest solution; otherwise the other seeds run
         only where the reference failed (faster; used for warm-started waypoint chains).
-        Poses beyond the chain's reach bound are rejected without iterating.
+        ``reference_only`` runs no other seed: for a small move of the tool from the
+        reference, where a solution only another seed finds lies on another branch of the
+        arm, far from it in joint space. Poses beyond the chain's reach bound are rejected
+        without iterating.
         """
         targets = np.asarray(targets, dtype=float)
         n = targets.shape[0]
@@ -106,7 +110,7 @@ class IKSolver:
         rows = np.flatnonzero(in_reach)
         if rows.size:
             self._try(targets, q_ref, rows, q_ref[rows][:, None, :], best)
-        if len(self.seeds):
+        if len(self.seeds) and not reference_only:
             rows = rows if exhaustive else rows[~best.found[rows]]
             if rows.size:
                 seeds = np.broadcast_to(self.seeds, (rows.size, *self.seeds.shape))

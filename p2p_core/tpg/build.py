@@ -47,6 +47,7 @@ class TPGOptions:
     shortcuts: ShortcutOptions = field(default_factory=ShortcutOptions)
     home_skips: HomeSkipOptions = field(default_factory=HomeSkipOptions)
     scheduler: str = "tpg"
+    workers: int = 2  # processes finding collision edges: the two directions at once
 
     def margin(self, plan: MotionPlan) -> float:
         return self.clearance_m + 2.0 * plan.sample_spacing_m
@@ -128,10 +129,10 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
     margin = options.margin(plan)
     stats = PairStats()
     skips = skip_homes(plan, world, margin, options.home_skips, restock_times(task_plan))
-    graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
+    graph = _graph(task_plan, plan, skips.segments, world, margin, stats, options.workers)
     if graph is None and skips.skipped:
         skips = HomeSkips(list(plan.segments), visits=skips.visits)
-        graph = _graph(task_plan, plan, skips.segments, world, margin, stats)
+        graph = _graph(task_plan, plan, skips.segments, world, margin, stats, options.workers)
     if graph is None:
         return TemporalPlanGraph(found=False, reason="the graph has a cycle",
                                  scheduler=options.scheduler, acyclic=False,
@@ -158,7 +159,7 @@ def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, mar
         return None
 
     def rebuild(trial: list[MotionSegment]) -> tuple[PlanNodes, list[Edge], Schedule] | None:
-        again = _graph(task_plan, plan, trial, world, margin, stats)
+        again = _graph(task_plan, plan, trial, world, margin, stats, options.workers)
         return None if again is None else (again[0], again[1], again[4])
 
     return shortcut_critical(task_plan, plan, world, margin, options.shortcuts, nodes, edges,
@@ -166,12 +167,12 @@ def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, mar
 
 
 def _graph(task_plan: TaskPlan, plan: MotionPlan, segments: list[MotionSegment],
-           world: CollisionWorld, margin: float, stats: PairStats
+           world: CollisionWorld, margin: float, stats: PairStats, workers: int
            ) -> tuple[PlanNodes, list[Edge], int, int, Schedule] | None:
     nodes = build_nodes(plan, segments)
     tasks = task_edges(nodes, task_plan)
     boxes = node_boxes(world, nodes)
-    collisions = collision_edges(world, nodes, tasks, margin, boxes, stats)
+    collisions = collision_edges(world, nodes, tasks, margin, boxes, stats, workers)
     edges = reduce_edges([*tasks, *collisions])
     if topological_order([len(a) for a in nodes.arms], edges) is None:
         return None

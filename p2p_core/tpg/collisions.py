@@ -18,12 +18,14 @@ within the margin of some body of the other.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
 from p2p_core.motion.scene import Held, Scene
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.spatial import Array, boxes_overlap, near_body_pairs
+from p2p_core.side_by_side import run_side_by_side
 from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.nodes import NodeLoad, PlanNodes
 
@@ -43,6 +45,12 @@ class PairStats:
     candidate_pairs: int = 0
     exact_pairs: int = 0
     scenes: dict[tuple[object, object], int] = field(default_factory=dict)
+
+    def add(self, other: PairStats) -> None:
+        self.candidate_pairs += other.candidate_pairs
+        self.exact_pairs += other.exact_pairs
+        for key, count in other.scenes.items():
+            self.scenes[key] = self.scenes.get(key, 0) + count
 
 
 def node_boxes(world: CollisionWorld, nodes: PlanNodes) -> NodeBoxes:
@@ -181,21 +189,35 @@ def seen_side_by_side(nodes: PlanNodes, i: int, j: int, u_nodes: Array, v_nodes:
 
 
 def collision_edges(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
-                    margin: float, boxes: NodeBoxes, stats: PairStats) -> list[Edge]:
+                    margin: float, boxes: NodeBoxes, stats: PairStats,
+                    workers: int = 1) -> list[Edge]:
+    """The collision edges into each arm's segments. The two directions are independent
+    (edges into arm ``j`` only read and extend the ordering into ``j``), so with
+    ``workers > 1`` they are found at the same time; the edges come out in the segments'
+    order either way."""
     if len(nodes.arms) != 2:
         return []
-    edges = list(task_edges)
-    found: list[Edge] = []
-    sizes = [len(a) for a in nodes.arms]
-    latest = {(i, j): latest_predecessors(sizes[j], edges, i, j) for i in (0, 1)
-              for j in (0, 1) if i != j}
+    found = run_side_by_side(
+        [partial(_edges_into, world, nodes, task_edges, margin, boxes, arm) for arm in (0, 1)],
+        workers)
+    for _, direction_stats in found:
+        stats.add(direction_stats)
+    return [edge for _, edge in sorted((pair for edges, _ in found for pair in edges),
+                                       key=lambda pair: pair[0])]
+
+
+def _edges_into(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
+                margin: float, boxes: NodeBoxes, j: int
+                ) -> tuple[list[tuple[int, Edge]], PairStats]:
+    """The collision edges into arm ``j``'s segments, each with its segment's index."""
+    i = 1 - j
+    stats = PairStats()
+    before = latest_predecessors(len(nodes.arms[j]), list(task_edges), i, j)
+    found: list[tuple[int, Edge]] = []
     for index, segment in enumerate(nodes.segments):
-        j = segment.arm
-        i = 1 - j
         first, last = int(nodes.seg_first[index]), int(nodes.seg_last[index])
-        if last < first:
+        if segment.arm != j or last < first:
             continue
-        before = latest[(i, j)]
         lower = int(before[first]) + 1
         upper = rest_node(nodes, i, float(nodes.seq_start[index]))  # exclusive
         if upper <= lower:
@@ -203,9 +225,9 @@ def collision_edges(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Ed
         new = _segment_edges(world, nodes, boxes, i, j, lower, upper, first, last, before,
                              margin, stats)
         for edge in new:
-            found.append(edge)
+            found.append((index, edge))
             before[edge.dst:] = np.maximum(before[edge.dst:], edge.src)
-    return found
+    return found, stats
 
 
 def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i: int, j: int,

@@ -402,14 +402,15 @@ class SequentialPlanner:
 
     def _moved(self, arm: int, q: Array, move: Array) -> Array | None:
         """The configuration with the tool moved by ``move`` (world metres, orientation kept;
-        inverse kinematics nearest ``q``), or None where there is none."""
+        inverse kinematics from ``q`` alone), or None where there is none: a solution only
+        another seed would find is on another branch of the arm, no small move away."""
         key = (arm, np.asarray(q, dtype=float).tobytes(), np.asarray(move, dtype=float).tobytes())
         found = self.moved_cache.get(key, _UNKNOWN)  # one lookup: the cache may be shared
         if found is _UNKNOWN:
             robot = self.cell.arms[arm]
             target = robot.fk_world(q)
             target[:3, 3] += move
-            result = robot.ik_world(target[None], q[None], exhaustive=False)
+            result = robot.ik_world(target[None], q[None], reference_only=True)
             found = result.q[0] if bool(result.reachable[0]) else None
             self.moved_cache[key] = found
         return None if found is None else np.array(found)

@@ -30,6 +30,10 @@ class TpgParams(BaseModel):
         default=(0.1, 0.2, 0.3, 0.5, 0.75), description="ways through a point this far "
         "along the home transit's path (the arm stops there), for where the straight way is "
         "blocked; the fastest that passes the checks is taken")
+    workers: int = Field(default=2, ge=1, description="processes finding the collision "
+                         "edges: with 2, the edges into each arm are found at the same time "
+                         "in a forked process (the same graph; 1 runs them one after the "
+                         "other)")
 
 
 class TpgScheduler:
@@ -51,6 +55,7 @@ class TpgScheduler:
                                        via_fractions=p.home_via_fractions,
                                        min_gain_s=p.min_gain_s),
             scheduler=self.name,
+            workers=p.workers,
         )
 
     def build(self, task_plan: TaskPlan, motion_plan: MotionPlan,

@@ -140,6 +140,15 @@ def test_without_shortcuts_the_graph_is_the_same_or_slower() -> None:
     assert scheduled("two_towers").makespan_tpg_s <= plain.makespan_tpg_s + 1e-9
 
 
+def test_finding_both_directions_at_once_gives_the_same_graph() -> None:
+    design, plan, motion = planned("two_towers")
+    world = backend().world(design)
+    apart = TpgScheduler(TpgParams(workers=1)).build(plan, motion, world)
+    together = TpgScheduler(TpgParams(workers=2)).build(plan, motion, world)
+    assert apart.n_collision_edges > 0
+    assert together.model_dump(exclude={"time_s"}) == apart.model_dump(exclude={"time_s"})
+
+
 def test_a_quarter_turned_box_with_swapped_sizes_is_the_same_box() -> None:
     from p2p_core.motion.scene import Box
     from p2p_core.robotics.spatial import pose, rot_z
