@@ -8,6 +8,7 @@ origins once, so forward kinematics costs one matrix product per movable joint.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -134,6 +135,14 @@ class KinematicChain:
         q = np.asarray(q, dtype=float)
         batch = q.shape[:-1]
         flat = q.reshape(-1, self.dof).T
+        origins, axes, tip_rot, tip_pos = (_one_frames(self._lists, flat) if flat.shape[1] == 1
+                                           else self.many_frames(flat))
+        return (origins.reshape(*batch, self.dof, 3), axes.reshape(*batch, self.dof, 3),
+                tip_rot.reshape(*batch, 3, 3), tip_pos.reshape(*batch, 3))
+
+    def many_frames(self, flat: Array) -> tuple[Array, Array, Array, Array]:
+        """:meth:`fast_frames` of configurations ``flat (n, m)`` (one per column), as
+        ``(m, n, 3)``, ``(m, n, 3)``, ``(m, 3, 3)``, ``(m, 3)``."""
         m = flat.shape[1]
         rot = np.zeros((3, 3, m))
         rot[0, 0] = rot[1, 1] = rot[2, 2] = 1.0
@@ -151,12 +160,12 @@ class KinematicChain:
             axes[k] = placed[:, 2]
         tip_pos = pos + _rotate(rot, self.tip_trans)
         tip_rot = _compose(rot, self.tip_rot)
-        return (
-            np.moveaxis(origins, 2, 0).reshape(*batch, self.dof, 3),
-            np.moveaxis(axes, 2, 0).reshape(*batch, self.dof, 3),
-            np.moveaxis(tip_rot, 2, 0).reshape(*batch, 3, 3),
-            tip_pos.T.reshape(*batch, 3),
-        )
+        return (np.moveaxis(origins, 2, 0), np.moveaxis(axes, 2, 0),
+                np.moveaxis(tip_rot, 2, 0), tip_pos.T)
+
+    @cached_property
+    def _lists(self) -> _ChainLists:
+        return _ChainLists.of(self)
 
     def fk(self, q: Array) -> Array:
         """Pose of the tip link in the base frame."""
@@ -304,6 +313,76 @@ def _normalise(pre: Array, axes: Array, tip: Array) -> tuple[Array, Array, Array
         pre_trans[k] = previous.T @ pre[k, :3, 3]
         previous = turns[k]
     return pre_rot, pre_trans, previous.T @ tip[:3, :3], previous.T @ tip[:3, 3]
+
+
+_Terms = list[tuple[int, int, float]]  # a fixed rotation's nonzero entries (k, j, value)
+
+
+@dataclass(frozen=True)
+class _ChainLists:
+    """The normalised chain's constants as Python floats, for one configuration at a time:
+    the nonzero entries of each fixed rotation and translation, in the order the batched
+    code meets them."""
+
+    pre_rot: list[_Terms]
+    pre_trans: list[list[tuple[int, float]]]
+    tip_rot: _Terms
+    tip_trans: list[tuple[int, float]]
+
+    @classmethod
+    def of(cls, chain: KinematicChain) -> _ChainLists:
+        return cls([_matrix_terms(r) for r in chain.pre_rot],
+                   [_vector_terms(t) for t in chain.pre_trans],
+                   _matrix_terms(chain.tip_rot), _vector_terms(chain.tip_trans))
+
+
+def _matrix_terms(fixed: Array) -> _Terms:
+    return [(k, j, float(fixed[k, j])) for k in range(3) for j in range(3)
+            if fixed[k, j] != 0.0]
+
+
+def _vector_terms(vector: Array) -> list[tuple[int, float]]:
+    return [(k, float(vector[k])) for k in range(3) if vector[k] != 0.0]
+
+
+def _one_frames(chain: _ChainLists, flat: Array) -> tuple[Array, Array, Array, Array]:
+    """:meth:`KinematicChain.fast_frames` for one configuration ``flat (n, 1)``, on Python
+    floats: a numpy call on one-element arrays costs more than the arithmetic, and the
+    motion planner asks for single configurations thousands of times. The same operations
+    in the same order (zero terms skipped alike), so the results are the same to the bit."""
+    cos, sin = np.cos(flat)[:, 0].tolist(), np.sin(flat)[:, 0].tolist()
+    rot = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    pos = [0.0, 0.0, 0.0]
+    origins, axes = [], []
+    for k in range(len(cos)):
+        moved = _rotate_one(rot, chain.pre_trans[k])
+        pos = [pos[0] + moved[0], pos[1] + moved[1], pos[2] + moved[2]]
+        placed = _compose_one(rot, chain.pre_rot[k])
+        c, s = cos[k], sin[k]
+        rot = [[x * c + y * s, y * c - x * s, z] for x, y, z in placed]
+        origins.append(pos)
+        axes.append([placed[0][2], placed[1][2], placed[2][2]])
+    moved = _rotate_one(rot, chain.tip_trans)
+    tip_pos = [pos[0] + moved[0], pos[1] + moved[1], pos[2] + moved[2]]
+    return (np.array(origins), np.array(axes), np.array(_compose_one(rot, chain.tip_rot)),
+            np.array(tip_pos))
+
+
+def _compose_one(rot: list[list[float]], terms: _Terms) -> list[list[float]]:
+    out = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+    for k, j, value in terms:
+        for r in range(3):
+            out[r][j] += rot[r][k] * value
+    return out
+
+
+def _rotate_one(rot: list[list[float]], terms: list[tuple[int, float]]) -> list[float]:
+    out = [0.0, 0.0, 0.0]
+    for k, value in terms:
+        out[0] += rot[0][k] * value
+        out[1] += rot[1][k] * value
+        out[2] += rot[2][k] * value
+    return out
 
 
 def _compose(rot: Array, fixed: Array) -> Array:

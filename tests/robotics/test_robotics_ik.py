@@ -135,3 +135,34 @@ def test_warm_started_batches_stay_exact(cell, exhaustive):
     assert batch.reachable.all()
     pos, rot = pose_errors(arm.fk_world(batch.q), targets)
     assert pos.max() <= MM and rot.max() <= DEG
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=FIXTURES)
+@given(angles=st.lists(st.floats(-7.0, 7.0), min_size=6, max_size=6))
+def test_one_configuration_gets_the_same_frames_to_the_bit_as_a_batch(cell, xarm_urdf,
+                                                                      angles):
+    for chain in (cell.arms[0].chain, cell.arms[1].chain, load_chain(xarm_urdf, "link_base", "link6")):
+        q = np.asarray(angles[:chain.dof])
+        single = chain.fast_frames(q)
+        batched = chain.many_frames(q.reshape(-1, chain.dof).T)
+        for one, many in zip(single, batched, strict=True):
+            assert one.shape == many.shape[1:]
+            assert np.array_equal(one, many[0])
+        assert np.array_equal(chain.fk(q[None])[0], chain.fk(q))
+
+
+def test_reference_only_never_jumps_to_another_branch(cell):
+    arm = cell.arms[0]
+    plate = PlateFrame(cell.spec.plate)
+    near = arm.ik_world(cell_frame(plate, 24, 20, 0, 1, "top")[None], arm.home_q)
+    assert near.reachable[0]
+    q = near.q[0]
+    lifted = arm.fk_world(q)
+    lifted[:3, 3] += (0.0, 0.0, 0.02)
+    small = arm.ik_world(lifted[None], q[None], reference_only=True)
+    assert small.reachable[0] and np.abs(small.q[0] - q).max() < 0.2
+    flipped = q.copy()
+    flipped[0] += np.pi  # the same tool pose is far from here: no small move reaches it
+    far = arm.fk_world(flipped)
+    assert not arm.ik_world(far[None], q[None], reference_only=True).reachable[0]
+    assert arm.ik_world(far[None], q[None]).reachable[0]
