@@ -141,7 +141,8 @@ def test_warm_started_batches_stay_exact(cell, exhaustive):
 @given(angles=st.lists(st.floats(-7.0, 7.0), min_size=6, max_size=6))
 def test_one_configuration_gets_the_same_frames_to_the_bit_as_a_batch(cell, xarm_urdf,
                                                                       angles):
-    for chain in (cell.arms[0].chain, cell.arms[1].chain, load_chain(xarm_urdf, "link_base", "link6")):
+    xarm = load_chain(xarm_urdf, "link_base", "link6")
+    for chain in (cell.arms[0].chain, cell.arms[1].chain, xarm):
         q = np.asarray(angles[:chain.dof])
         single = chain.fast_frames(q)
         batched = chain.many_frames(q.reshape(-1, chain.dof).T)
