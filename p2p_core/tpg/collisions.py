@@ -191,32 +191,75 @@ def seen_side_by_side(nodes: PlanNodes, i: int, j: int, u_nodes: Array, v_nodes:
 def collision_edges(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
                     margin: float, boxes: NodeBoxes, stats: PairStats,
                     workers: int = 1) -> list[Edge]:
-    """The collision edges into each arm's segments. The two directions are independent
-    (edges into arm ``j`` only read and extend the ordering into ``j``), so with
-    ``workers > 1`` they are found at the same time; the edges come out in the segments'
-    order either way."""
+    """The collision edges, found run by run (:func:`independent_runs`), the largest runs
+    first, by ``workers`` processes at once; the edges come out in the segments' order and
+    are the same whatever the number of workers."""
     if len(nodes.arms) != 2:
         return []
+    ordered = {(i, j): latest_predecessors(len(nodes.arms[j]), list(task_edges), i, j)
+               for i, j in ((1, 0), (0, 1))}
+    runs = sorted(independent_runs(nodes, ordered), key=lambda run: -run.pairs)
     found = run_side_by_side(
-        [partial(_edges_into, world, nodes, task_edges, margin, boxes, arm) for arm in (0, 1)],
-        workers)
-    for _, direction_stats in found:
-        stats.add(direction_stats)
+        [partial(_run_edges, world, nodes, boxes, margin, ordered[(1 - run.arm, run.arm)], run)
+         for run in runs], workers)
+    for _, run_stats in found:
+        stats.add(run_stats)
     return [edge for _, edge in sorted((pair for edges, _ in found for pair in edges),
                                        key=lambda pair: pair[0])]
 
 
-def _edges_into(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
-                margin: float, boxes: NodeBoxes, j: int
-                ) -> tuple[list[tuple[int, Edge]], PairStats]:
-    """The collision edges into arm ``j``'s segments, each with its segment's index."""
+@dataclass(frozen=True)
+class SegmentRun:
+    """Consecutive segments of one arm whose collision edges can be found on their own."""
+
+    arm: int
+    segments: tuple[int, ...]
+    pairs: int  # node pairs not ordered by the task edges: a measure of the work
+
+
+def independent_runs(nodes: PlanNodes, ordered: dict[tuple[int, int], Array]
+                     ) -> list[SegmentRun]:
+    """Each arm's segments cut where the edges found so far cannot matter any more.
+
+    An edge found for a segment of arm ``j`` has its source at most at the segment's
+    ``upper`` node of the other arm ``i``. Where the task edges alone (``ordered``: the
+    latest node of ``i`` before each node of ``j``) already order a segment's first node
+    after every such source of the earlier segments, they order every later node so too:
+    from there on the search sees the same ordering whatever was found before."""
+    runs = []
+    for j in (0, 1):
+        i = 1 - j
+        tasks = ordered[(i, j)]
+        reach, pairs = -1, 0
+        current: list[int] = []
+        for index, segment in enumerate(nodes.segments):
+            first, last = int(nodes.seg_first[index]), int(nodes.seg_last[index])
+            if segment.arm != j:
+                continue
+            if last >= first and current and tasks[first] >= reach:
+                runs.append(SegmentRun(j, tuple(current), pairs))
+                current, pairs = [], 0
+            upper = rest_node(nodes, i, float(nodes.seq_start[index]))
+            reach = max(reach, upper)
+            current.append(index)
+            if last >= first:
+                pairs += max(0, upper - int(tasks[first]) - 1) * (last - first + 1)
+        if current:
+            runs.append(SegmentRun(j, tuple(current), pairs))
+    return runs
+
+
+def _run_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, margin: float,
+               ordered: Array, run: SegmentRun) -> tuple[list[tuple[int, Edge]], PairStats]:
+    """The collision edges into a run's segments, each with its segment's index."""
+    j = run.arm
     i = 1 - j
     stats = PairStats()
-    before = latest_predecessors(len(nodes.arms[j]), list(task_edges), i, j)
+    before = ordered.copy()
     found: list[tuple[int, Edge]] = []
-    for index, segment in enumerate(nodes.segments):
+    for index in run.segments:
         first, last = int(nodes.seg_first[index]), int(nodes.seg_last[index])
-        if segment.arm != j or last < first:
+        if last < first:
             continue
         lower = int(before[first]) + 1
         upper = rest_node(nodes, i, float(nodes.seq_start[index]))  # exclusive

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import multiprocessing
 import os
+import threading
 import time
 from functools import partial
 
@@ -25,22 +27,47 @@ def test_results_come_in_the_jobs_order_whatever_the_workers(values: list[int],
     assert run_side_by_side(jobs, workers) == [v * v for v in values]
 
 
-def test_the_jobs_after_the_first_run_in_another_process() -> None:
-    here = os.getpid()
-    pids = run_side_by_side([os.getpid, os.getpid], workers=2)
-    assert pids[0] == here and pids[1] != here
-    assert run_side_by_side([os.getpid, os.getpid], workers=1) == [here, here]
+def test_two_workers_run_two_jobs_at_the_same_time() -> None:
+    started = multiprocessing.get_context("fork").Event()
+
+    def waits_for_the_other() -> int:  # alone, this would wait the whole 20 s
+        started.wait(20)
+        return os.getpid()
+
+    def starts() -> int:
+        started.set()
+        return os.getpid()
+
+    began = time.perf_counter()
+    pids = run_side_by_side([waits_for_the_other, starts], workers=2)
+    assert time.perf_counter() - began < 15
+    assert os.getpid() in pids and len(set(pids)) == 2
+    assert run_side_by_side([os.getpid, os.getpid], workers=1) == [os.getpid()] * 2
 
 
-def test_a_job_may_close_over_live_objects_and_return_them_changed() -> None:
-    state = {"seen": []}  # a forked child reads it without any pickling of the input
+def test_every_job_runs_once_however_the_workers_share_them() -> None:
+    marks = multiprocessing.get_context("fork").Array("i", 40)
 
-    def grow() -> list[int]:
-        state["seen"].append(1)
-        return list(state["seen"])
+    def mark(k: int) -> int:
+        with marks.get_lock():
+            marks[k] += 1
+        return k
 
-    assert run_side_by_side([lambda: 0, grow], workers=2) == [0, [1]]
-    assert state["seen"] == []  # the child worked on its own copy
+    assert run_side_by_side([partial(mark, k) for k in range(40)], workers=3) == list(
+        range(40))
+    assert list(marks) == [1] * 40
+
+
+def test_jobs_may_close_over_objects_that_cannot_be_pickled() -> None:
+    lock = threading.Lock()  # stands for a live collision world: the child gets its copy
+    both = multiprocessing.get_context("fork").Barrier(2, timeout=20)
+
+    def job(value: int) -> int:
+        both.wait()  # one job in each process
+        with lock:
+            return value * 10
+
+    assert run_side_by_side([partial(job, 1), partial(job, 2)], workers=2) == [10, 20]
 
 
 def test_a_child_that_dies_is_replaced_by_running_its_job_here() -> None:

@@ -9,18 +9,31 @@ from hypothesis import strategies as st
 from motion_cases import backend, planned, scheduled, strict_backend
 
 from p2p_core.artifacts import TemporalPlanGraph
+from p2p_core.config import P2PConfig
+from p2p_core.formats import load_design
 from p2p_core.protocols import PlanScheduler
+from p2p_core.tpg.build import TPGOptions, task_edges
 from p2p_core.tpg.collisions import (
+    PairStats,
     _Candidates,
     _overlap,
     _pairs_near,
+    _segment_edges,
     _single_precision,
+    collision_edges,
+    independent_runs,
+    node_boxes,
+    rest_node,
     seen_side_by_side,
 )
-from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
-from p2p_core.tpg.nodes import ArmNodes, NodeLoad, PlanNodes
+from p2p_core.tpg.graph import Edge, latest_predecessors, reduce_edges, topological_order
+from p2p_core.tpg.nodes import ArmNodes, NodeLoad, PlanNodes, build_nodes
 from p2p_core.tpg.verify import verify_execution
+from p2p_flows.cli.commands.plan import planning_config
+from p2p_flows.stages import Stages
 from p2p_plugins.sched_tpg import TpgParams, TpgScheduler
+
+from p2p_test_support import structure_path
 
 
 def test_reduction_keeps_only_edges_no_other_implies() -> None:
@@ -140,7 +153,51 @@ def test_without_shortcuts_the_graph_is_the_same_or_slower() -> None:
     assert scheduled("two_towers").makespan_tpg_s <= plain.makespan_tpg_s + 1e-9
 
 
-def test_finding_both_directions_at_once_gives_the_same_graph() -> None:
+def _one_pass_edges(world, nodes, tasks, margin, boxes):  # type: ignore[no-untyped-def]
+    """The collision edges as one pass over all segments would find them (no runs)."""
+    found = []
+    before = {(i, j): latest_predecessors(len(nodes.arms[j]), tasks, i, j)
+              for i, j in ((1, 0), (0, 1))}
+    for index, segment in enumerate(nodes.segments):
+        j, i = segment.arm, 1 - segment.arm
+        first, last = int(nodes.seg_first[index]), int(nodes.seg_last[index])
+        lower = int(before[(i, j)][first]) + 1 if last >= first else 0
+        upper = rest_node(nodes, i, float(nodes.seq_start[index]))
+        if last < first or upper <= lower:
+            continue
+        for edge in _segment_edges(world, nodes, boxes, i, j, lower, upper, first, last,
+                                   before[(i, j)], margin, PairStats()):
+            found.append(edge)
+            before[(i, j)][edge.dst:] = np.maximum(before[(i, j)][edge.dst:], edge.src)
+    return found
+
+
+@pytest.mark.slow
+def test_runs_found_apart_and_at_once_give_the_one_pass_edges() -> None:
+    design = load_design(structure_path("apexmr_cliff")).design  # handovers: many runs
+    stages = Stages(planning_config(P2PConfig(), None))
+    sequence = stages.sequence(design)
+    moved = stages.move(design, sequence, stages.allocate(design, sequence))
+    plan, motion = moved.plan, moved.motion
+    assert motion.found, motion.failure
+    world = stages.plugin("robot").world(design)
+    nodes = build_nodes(motion)
+    tasks = task_edges(nodes, plan)
+    margin = TPGOptions().margin(motion)
+    boxes = node_boxes(world, nodes)
+    expected = _one_pass_edges(world, nodes, tasks, margin, boxes)
+    ordered = {(i, j): latest_predecessors(len(nodes.arms[j]), tasks, i, j)
+               for i, j in ((1, 0), (0, 1))}
+    runs = independent_runs(nodes, ordered)
+    assert len(runs) > 10 and expected  # the cut is exercised, and there are edges to find
+    assert sorted(i for run in runs for i in run.segments) == list(range(len(nodes.segments)))
+    for workers in (1, 2):
+        stats = PairStats()
+        assert collision_edges(world, nodes, tasks, margin, boxes, stats, workers) == expected
+        assert stats.exact_pairs > 0
+
+
+def test_finding_the_edges_at_once_gives_the_same_graph() -> None:
     design, plan, motion = planned("two_towers")
     world = backend().world(design)
     apart = TpgScheduler(TpgParams(workers=1)).build(plan, motion, world)
