@@ -39,11 +39,10 @@ def run_side_by_side(jobs: Sequence[Callable[[], T]], workers: int,
     children: list[tuple[Any, Connection]] = []
     try:
         for _ in range(min(workers, len(jobs)) - 1):
-            receive, send = context.Pipe(duplex=False)
-            process = context.Process(target=_child, args=(jobs, counter, send), daemon=True)
-            process.start()
-            send.close()
-            children.append((process, receive))
+            started = _start(context, jobs, counter)
+            if started is None:
+                break
+            children.append(started)
         began = time.perf_counter()
         results: dict[int, T] = _take(jobs, counter)
         patience = grace_s + PATIENCE_FACTOR * (time.perf_counter() - began)
@@ -56,6 +55,22 @@ def run_side_by_side(jobs: Sequence[Callable[[], T]], workers: int,
         if k not in results:
             results[k] = jobs[k]()
     return [results[k] for k in range(len(jobs))]
+
+
+def _start(context: Any, jobs: Sequence[Callable[[], Any]], counter: Any
+           ) -> tuple[Any, Connection] | None:
+    """A child taking jobs, or None where none can start (a daemonic process, such as a
+    pool's worker, may not have children; the jobs then run here)."""
+    receive, send = context.Pipe(duplex=False)
+    process = context.Process(target=_child, args=(jobs, counter, send), daemon=True)
+    try:
+        process.start()
+    except (AssertionError, OSError):
+        receive.close()
+        send.close()
+        return None
+    send.close()
+    return process, receive
 
 
 def _take(jobs: Sequence[Callable[[], T]], counter: Any) -> dict[int, T]:

@@ -8,7 +8,10 @@ the motion planner). Those nodes are *unordered* with ``S``: each pair ``(u, v)`
 with the world's arm-to-arm test (``valid_pairs`` at the graph's margin, held bricks and
 contact sets of both nodes); for every ``v`` whose latest colliding ``u`` is not yet ordered
 before it, the edge ``u + 1 -> v`` makes arm ``j`` wait until arm ``i`` has left ``u``. All
-edges point forward in the sequential order, so the graph stays acyclic.
+edges point forward in the sequential order, so the graph stays acyclic. Each arm's
+segments fall into runs that see the same ordering whatever the earlier runs found
+(:func:`independent_runs`); the runs are searched side by side, in this process and a
+forked one (:mod:`p2p_core.side_by_side`).
 
 Broad phase: per node, the world's bounding boxes of every collision body
 (``link_boxes``); a pair is sent to the exact check only when some body of one arm comes

@@ -102,3 +102,13 @@ def test_a_child_that_keeps_silent_is_killed_and_its_job_run_here() -> None:
     assert run_side_by_side([lambda: "first", hangs_in_a_child], workers=2,
                             grace_s=0.3) == ["first", "done here"]
     assert time.perf_counter() - began < 30
+
+
+def _squares_side_by_side(values: list[int]) -> list[int]:
+    return run_side_by_side([partial(_square, v) for v in values], workers=2)
+
+
+def test_a_pool_worker_that_may_not_fork_runs_the_jobs_itself() -> None:
+    context = multiprocessing.get_context("fork")
+    with context.Pool(1) as pool:  # its worker is daemonic: no children of its own
+        assert pool.apply(_squares_side_by_side, ([1, 2, 3],)) == [1, 4, 9]
