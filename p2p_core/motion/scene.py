@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -33,6 +34,12 @@ class Box:
     size: tuple[float, float, float]
     pose: Array
 
+    @cached_property
+    def content(self) -> bytes:
+        """Key, size and pose as bytes: what a world's answers are kept by (a scene's
+        boxes are the same objects from one scene to the next, so this is worked out once)."""
+        return f"{self.key}:{self.size}".encode() + np.asarray(self.pose, dtype=float).tobytes()
+
 
 @dataclass(frozen=True, eq=False)
 class Held:
@@ -41,6 +48,11 @@ class Held:
     key: str
     size: tuple[float, float, float]
     tool_from_box: Array
+
+    @cached_property
+    def content(self) -> bytes:
+        return (f"{self.key}:{self.size}".encode()
+                + np.asarray(self.tool_from_box, dtype=float).tobytes())
 
     def world_pose(self, tool: Array) -> Array:
         result: Array = tool @ self.tool_from_box

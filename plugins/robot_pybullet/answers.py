@@ -28,12 +28,9 @@ def scene_key(scene: Scene) -> Hashable:
     thousands of scenes may be kept)."""
     digest = hashlib.blake2b(digest_size=16)
     for box in scene.boxes:
-        digest.update(f"{box.key}:{box.size}".encode())
-        digest.update(np.asarray(box.pose, dtype=float).tobytes())
+        digest.update(box.content)
     for held in scene.held:
-        digest.update(b"-" if held is None else f"{held.key}:{held.size}".encode())
-        if held is not None:
-            digest.update(np.asarray(held.tool_from_box, dtype=float).tobytes())
+        digest.update(b"-" if held is None else held.content)
     return (digest.digest(), tuple(tuple(q) for q in scene.arm_q), scene.allowed,
             scene.allowed_held)
 
