@@ -6,7 +6,9 @@ import multiprocessing
 import os
 import threading
 import time
+from collections.abc import Callable
 from functools import partial
+from typing import Any
 
 import pytest
 from hypothesis import given, settings
@@ -70,16 +72,31 @@ def test_jobs_may_close_over_objects_that_cannot_be_pickled() -> None:
     assert run_side_by_side([partial(job, 1), partial(job, 2)], workers=2) == [10, 20]
 
 
-def test_a_child_that_dies_is_replaced_by_running_its_job_here() -> None:
+def _misbehaving_in_the_child(misbehave: Callable[[], object]
+                              ) -> tuple[list[Callable[[], str]], Any]:
+    """Two jobs that run at the same time, one in each process (each waits until the other
+    has started); the one the child took calls ``misbehave`` instead of returning, and
+    says so in shared memory."""
+    context = multiprocessing.get_context("fork")
+    started = [context.Event(), context.Event()]
+    misbehaved = context.Value("i", 0)
     parent = os.getpid()
 
-    def dies_in_a_child() -> str:
+    def job(k: int) -> str:
+        started[k].set()
+        started[1 - k].wait(20)
         if os.getpid() != parent:
-            os._exit(3)
-        return "done here"
+            misbehaved.value = 1
+            misbehave()
+        return f"job {k} done here"
 
-    assert run_side_by_side([lambda: "first", dies_in_a_child], workers=2) == [
-        "first", "done here"]
+    return [partial(job, 0), partial(job, 1)], misbehaved
+
+
+def test_a_child_that_dies_is_replaced_by_running_its_job_here() -> None:
+    jobs, misbehaved = _misbehaving_in_the_child(lambda: os._exit(3))
+    assert run_side_by_side(jobs, workers=2) == ["job 0 done here", "job 1 done here"]
+    assert misbehaved.value == 1
 
 
 def test_a_failing_job_raises_its_own_error_here() -> None:
@@ -91,17 +108,13 @@ def test_a_failing_job_raises_its_own_error_here() -> None:
 
 
 def test_a_child_that_keeps_silent_is_killed_and_its_job_run_here() -> None:
-    parent = os.getpid()
-
-    def hangs_in_a_child() -> str:
-        if os.getpid() != parent:
-            time.sleep(60)
-        return "done here"
-
+    jobs, misbehaved = _misbehaving_in_the_child(lambda: time.sleep(60))
     began = time.perf_counter()
-    assert run_side_by_side([lambda: "first", hangs_in_a_child], workers=2,
-                            grace_s=0.3) == ["first", "done here"]
+    assert run_side_by_side(jobs, workers=2, grace_s=0.3) == [
+        "job 0 done here", "job 1 done here"]
     assert time.perf_counter() - began < 30
+    assert misbehaved.value == 1
+
 
 
 def _squares_side_by_side(values: list[int]) -> list[int]:
