@@ -47,7 +47,7 @@ class TPGOptions:
     shortcuts: ShortcutOptions = field(default_factory=ShortcutOptions)
     home_skips: HomeSkipOptions = field(default_factory=HomeSkipOptions)
     scheduler: str = "tpg"
-    workers: int = 2  # processes finding collision edges: the two directions at once
+    workers: int = 2  # processes finding collision edges, run by run (:mod:`.collisions`)
 
     def margin(self, plan: MotionPlan) -> float:
         return self.clearance_m + 2.0 * plan.sample_spacing_m

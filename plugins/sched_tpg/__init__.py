@@ -31,9 +31,9 @@ class TpgParams(BaseModel):
         "along the home transit's path (the arm stops there), for where the straight way is "
         "blocked; the fastest that passes the checks is taken")
     workers: int = Field(default=2, ge=1, description="processes finding the collision "
-                         "edges: with 2, the edges into each arm are found at the same time "
-                         "in a forked process (the same graph; 1 runs them one after the "
-                         "other)")
+                         "edges: each arm's segments fall into runs that can be searched "
+                         "apart, and with 2 a forked process takes its share (the same "
+                         "graph; 1 searches them one after the other)")
 
 
 class TpgScheduler:
