@@ -145,5 +145,6 @@ class MotionPlan(Artifact):
     n_planned: int = Field(default=0, description="transits that needed RRT-Connect")
     n_straight: int = Field(default=0, description="transits that were straight")
     collision_checks: int = Field(
-        default=0, description="configurations the world has checked over its life (repeated "
-        "queries it answers from memory are not counted)")
+        default=0, description="configurations the world checked to plan this plan's parts "
+        "(the probe, each part's walk to its start and repeated queries answered from "
+        "memory are not counted)")

@@ -23,6 +23,7 @@ from p2p_core.memo import BoundedMemo
 from p2p_core.protocols import CollisionWorld
 from p2p_core.robotics.cell import Workcell, resolve_cell
 from p2p_core.robotics.spatial import Array
+from p2p_plugins.motion_ompl.parts import plan_in_parts
 from p2p_plugins.motion_ompl.sequential import SequentialPlanner, Settings
 
 MAX_TOOL_MOVES = 20_000  # kept inverse-kinematics answers per cell
@@ -56,6 +57,11 @@ class RRTConnectParams(BaseModel):
     probe_first: bool = Field(default=True, description="first check every skill's "
                               "waypoints and contact moves without planning free moves: a "
                               "failing skill is reported in a fraction of the time")
+    parts: int = Field(default=2, ge=1, description="the plan is planned in this many "
+                       "parts of consecutive skill calls, each from the state the calls "
+                       "before it leave, with its own path library and RRT-Connect seeds")
+    workers: int = Field(default=2, ge=1, description="processes that plan the parts side "
+                         "by side (the plan is the same for any number)")
 
 
 class RRTConnectPlanner:
@@ -104,9 +110,10 @@ class RRTConnectPlanner:
                                       moves).run()
             if not probe.found:
                 return probe.model_copy(update={"time_s": time.perf_counter() - began})
-        planner = SequentialPlanner(world, task_plan, design, cell, settings, seed, self.name,
-                                    moves)
-        result: MotionPlan = planner.run()
+        result = plan_in_parts(
+            lambda: SequentialPlanner(world, task_plan, design, cell, settings, seed,
+                                      self.name, moves, began),
+            self.params.parts, self.params.workers)
         return result.model_copy(update={"time_s": time.perf_counter() - began})
 
     def _tool_moves(self, cell: Workcell, task_plan: TaskPlan

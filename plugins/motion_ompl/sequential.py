@@ -21,7 +21,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -120,6 +120,18 @@ class _Contacts:
     finish: Callable[[int, Array], list[SceneEvent]] | None = None
 
 
+@dataclass(frozen=True)
+class PartPlan:
+    """What one part of a plan gives (:meth:`SequentialPlanner.run_part`): its segments
+    (numbered from 0), failures, transits that were planned or straight, collision checks."""
+
+    segments: tuple[MotionSegment, ...]
+    failures: tuple[SkillFailure, ...]
+    n_planned: int
+    n_straight: int
+    checks: int
+
+
 @dataclass
 class _Trail:
     """How an arm backs out of a contact it ended in: waypoints in reverse, contact sets."""
@@ -133,7 +145,8 @@ class _Trail:
 class SequentialPlanner:
     def __init__(self, world: CollisionWorld, plan: TaskPlan, design: BrickDesign,
                  cell: Workcell, settings: Settings, seed: int, planner_name: str,
-                 moved_cache: dict[tuple[int, bytes, bytes], Array | None] | None = None):
+                 moved_cache: dict[tuple[int, bytes, bytes], Array | None] | None = None,
+                 began: float | None = None):
         self.world, self.plan, self.design, self.cell = world, plan, design, cell
         self.settings, self.seed, self.planner_name = settings, seed, planner_name
         self.n_arms = len(plan.arms)
@@ -154,8 +167,10 @@ class SequentialPlanner:
                                for a in range(self.n_arms)]
         self.queries = 0
         self.n_planned = self.n_straight = self.n_via = self.n_reused = 0
-        self.library = PathLibrary()  # this run's planned paths, tried before a new query
-        self.began = time.perf_counter()
+        self.library = PathLibrary()  # this part's planned paths, tried before a new query
+        self.first_call = 0  # the part's first skill call (in id order): its RRT seeds
+        # the plan's start: one time limit for all its parts
+        self.began = time.perf_counter() if began is None else began
         self.calls = {c.id: c for c in plan.skills}
         self.last_call: list[SkillCall | None] = [None] * self.n_arms
         self.fired: set[tuple[int, str]] = set()  # (skill, waypoint) whose events happened
@@ -191,8 +206,41 @@ class SequentialPlanner:
     def run(self) -> MotionPlan:
         """The plan, or the first failure; a probe goes on past each failing skill as if
         it had worked, and reports every one (``MotionPlan.failures``)."""
+        return self.assemble([self.run_part(0, None)])
+
+    def ordered_calls(self) -> list[SkillCall]:
+        """The skill calls in execution (id) order."""
+        return sorted(self.plan.skills, key=lambda c: c.id)
+
+    def run_part(self, start: int, stop: int | None) -> PartPlan:
+        """The calls ``[start, stop)`` planned from where the calls before ``start`` leave
+        the arms and the scene: those are walked as a probe walks them (waypoints, contact
+        moves, scene events; no free move planned, nothing timed), which leaves the same
+        state as planning them would. The part's path library starts empty."""
+        calls = self.ordered_calls()
+        failures = self._replay(calls[:start]) if start else []
+        checks = int(getattr(self.world, "checks", 0))
+        self.first_call = start
+        if not failures:
+            failures = self._run_calls(calls[start:stop])
+        return PartPlan(tuple(self.segments), tuple(failures), self.n_planned + self.n_via
+                        + self.n_reused, self.n_straight,
+                        int(getattr(self.world, "checks", 0)) - checks)
+
+    def _replay(self, calls: list[SkillCall]) -> list[SkillFailure]:
+        """Walk ``calls`` as a probe; its failures (only where an earlier part fails too:
+        the plan checks all that a probe does)."""
+        settings = self.settings
+        self.settings = replace(settings, probe=True)
+        try:
+            failures = self._run_calls(calls)
+        finally:
+            self.settings = settings
+        return failures[:1]
+
+    def _run_calls(self, calls: list[SkillCall]) -> list[SkillFailure]:
         failures: list[SkillFailure] = []
-        for call in sorted(self.plan.skills, key=lambda c: c.id):
+        for call in calls:
             try:
                 self._check_time()
                 self._skill(call)
@@ -201,12 +249,29 @@ class SequentialPlanner:
                 if not self.settings.probe or failure.status == "timeout" or not \
                         self._as_if_done(call):
                     break
+        return failures
+
+    def assemble(self, parts: list[PartPlan]) -> MotionPlan:
+        """One motion plan of parts planned in order: up to and including the first part
+        that fails (its first failure is the plan's)."""
+        segments: list[MotionSegment] = []
+        failures: tuple[SkillFailure, ...] = ()
+        planned = straight = checks = 0
+        for part in parts:
+            segments += [s.model_copy(update={"index": len(segments) + s.index})
+                         for s in part.segments] if segments else part.segments
+            planned, straight = planned + part.n_planned, straight + part.n_straight
+            checks += part.checks
+            if part.failures:
+                failures = part.failures
+                break
         if not failures:
-            return self._result(True)
+            return self._result(True, segments, planned, straight, checks)
         first = failures[0]
-        return self._result(False, failure=first.message, failed_step=first.step,
+        return self._result(False, segments, planned, straight, checks,
+                            failure=first.message, failed_step=first.step,
                             failed_skill=first.skill, failed_status=first.status,
-                            failures=tuple(failures))
+                            failures=failures)
 
     def _failure(self, call: SkillCall, failure: PlanFailure) -> SkillFailure:
         arm = self.plan.arms[call.arm]
@@ -239,17 +304,18 @@ class SequentialPlanner:
             self.trails[call.arm] = _Trail(names[::-1], qs[::-1], contacts, call.skill)
         return True
 
-    def _result(self, found: bool, **failure: Any) -> MotionPlan:
+    def _result(self, found: bool, segments: list[MotionSegment], planned: int,
+                straight: int, checks: int, **failure: Any) -> MotionPlan:
         world = self.world
         return MotionPlan(
-            found=found, segments=tuple(self.segments), planner=self.planner_name,
+            found=found, segments=tuple(segments), planner=self.planner_name,
             seed=self.seed, time_s=time.perf_counter() - self.began, design=self.design,
             cell=self.plan.cell, arms=self.plan.arms,
             joint_names=tuple(world.joint_names(a) for a in range(self.n_arms)),
             home_q_rad=self.plan.home_q_rad,
             scene=tuple(box_to_artifact(b) for b in self.initial),
             targets=tuple(box_to_artifact(b) for b in self.targets),
-            sequential_makespan_s=float(sum(s.duration_s for s in self.segments)),
+            sequential_makespan_s=float(sum(s.duration_s for s in segments)),
             sample_spacing_m=self.settings.sample_spacing_m,
             scene_margin_m=world.scene_margin_m, arm_margin_m=world.arm_margin_m,
             resolution_m=world.resolution_m,
@@ -257,8 +323,7 @@ class SequentialPlanner:
                                         for lim in self.limits),
             acceleration_limits_rad_s2=tuple(tuple(float(v) for v in lim.acceleration)
                                              for lim in self.limits),
-            n_planned=self.n_planned + self.n_via + self.n_reused, n_straight=self.n_straight,
-            collision_checks=int(getattr(world, "checks", 0)),
+            n_planned=planned, n_straight=straight, collision_checks=checks,
             **failure,
         )
 
@@ -646,7 +711,7 @@ class SequentialPlanner:
     def _planned(self, arm: int, start: Array, goal: Array, goal_name: str) -> Array:
         self.queries += 1
         result = plan_rrt(self.world, arm, start, goal,
-                          seed=self.seed * 100_003 + self.queries,
+                          seed=self.seed * 100_003 + self.first_call * 1_000 + self.queries,
                           time_limit_s=self.settings.rrt_time_limit_s,
                           range_rad=self.settings.rrt_range_rad,
                           simplify=self.settings.simplify)
