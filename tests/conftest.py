@@ -38,3 +38,23 @@ def prefect_api_url():  # type: ignore[no-untyped-def]
 
     with prefect_test_harness(server_startup_timeout=120):
         yield PREFECT_API_URL.value()
+
+
+# The longest test files (minutes each, mostly waiting on subprocesses and Prefect
+# servers), started first: each runs whole on one of the two workers (scripts/test.sh,
+# --dist loadfile), and started last one of them would run on alone at the end.
+LONGEST_FILES = (
+    "learning/test_learning_cli.py",
+    "flows/test_flow_prompt.py",
+    "flows/test_flow_runners.py",
+    "motion/test_motion_acceptance.py",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    def rank(item: pytest.Item) -> int:
+        path = item.path.as_posix()
+        return next((k for k, name in enumerate(LONGEST_FILES) if path.endswith(name)),
+                    len(LONGEST_FILES))
+
+    items.sort(key=rank)  # stable: every other test keeps its collection order
