@@ -228,17 +228,18 @@ class SequentialPlanner:
                         int(getattr(self.world, "checks", 0)) - checks)
 
     def _replay(self, calls: list[SkillCall]) -> list[SkillFailure]:
-        """Walk ``calls`` as a probe; its failures (only where an earlier part fails too:
-        the plan checks all that a probe does)."""
+        """Walk ``calls`` as a probe, stopping at the first failing one (which happens only
+        where an earlier part fails too: the plan checks all that a probe does)."""
         settings = self.settings
         self.settings = replace(settings, probe=True)
         try:
-            failures = self._run_calls(calls)
+            return self._run_calls(calls, past_failures=False)
         finally:
             self.settings = settings
-        return failures[:1]
 
-    def _run_calls(self, calls: list[SkillCall]) -> list[SkillFailure]:
+    def _run_calls(self, calls: list[SkillCall], past_failures: bool = True
+                   ) -> list[SkillFailure]:
+        """``past_failures``: a probe goes on past a failing call (as if it had worked)."""
         failures: list[SkillFailure] = []
         for call in calls:
             try:
@@ -246,8 +247,8 @@ class SequentialPlanner:
                 self._skill(call)
             except PlanFailure as failure:
                 failures.append(self._failure(call, failure))
-                if not self.settings.probe or failure.status == "timeout" or not \
-                        self._as_if_done(call):
+                if not (past_failures and self.settings.probe) or \
+                        failure.status == "timeout" or not self._as_if_done(call):
                     break
         return failures
 
