@@ -70,3 +70,8 @@ def planned(name: str, seed: int = 0) -> tuple[BrickDesign, TaskPlan, MotionPlan
 def scheduled(name: str) -> TemporalPlanGraph:
     design, plan, motion = planned(name)
     return TpgScheduler().build(plan, motion, backend().world(design))
+
+
+def plan_content(motion: MotionPlan) -> list[dict[str, object]]:
+    """Every segment of the plan, all but the time planning it took."""
+    return [s.model_dump(exclude={"planning_time_s"}) for s in motion.segments]

@@ -9,17 +9,13 @@ from typing import Any
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
-from motion_cases import backend, roofed, task_plan, tower
+from motion_cases import backend, plan_content, roofed, task_plan, tower
 
 from p2p_core.config import load_config
 from p2p_flows.cli.commands.plan import planning_config
 from p2p_flows.stages import Stages
 from p2p_plugins.motion_ompl import RRTConnectParams, RRTConnectPlanner
 from p2p_plugins.motion_ompl.parts import part_bounds
-
-
-def _content(motion: Any) -> list[dict[str, Any]]:  # all but the time taken
-    return [s.model_dump(exclude={"planning_time_s"}) for s in motion.segments]
 
 
 def _plan(design: Any, plan: Any, **params: Any) -> Any:
@@ -53,7 +49,7 @@ def test_a_plan_in_parts_is_the_same_on_one_process_and_on_two() -> None:
     alone = _plan(design, plan, parts=3, workers=1)
     side_by_side = _plan(design, plan, parts=3, workers=2)
     assert alone.found, alone.failure
-    assert _content(side_by_side) == _content(alone)
+    assert plan_content(side_by_side) == plan_content(alone)
     assert [s.index for s in alone.segments] == list(range(len(alone.segments)))
 
 
@@ -66,8 +62,8 @@ def test_the_first_part_begins_the_whole_plan_and_each_arm_moves_on_from_where_i
     assert whole.found and in_parts.found, (whole.failure, in_parts.failure)
     calls = sorted(c.id for c in plan.skills)
     first_part = set(calls[:part_bounds([1.0] * len(calls), 3)[0][1]])
-    begun = [s for s in _content(whole) if s["skill"] in first_part]
-    assert _content(in_parts)[:len(begun)] == begun
+    begun = [s for s in plan_content(whole) if s["skill"] in first_part]
+    assert plan_content(in_parts)[:len(begun)] == begun
     # every segment starts where the arm's previous one ended, across the parts too
     last = [np.asarray(q, dtype=float) for q in plan.home_q_rad]
     for segment in in_parts.segments:
@@ -101,4 +97,4 @@ def test_station_supply_is_planned_in_one_part() -> None:
     assert any(brick.station for brick in plan.supply)
     whole = _plan(design, plan, parts=1)
     assert any("restock" in s.message for s in whole.segments), "an arm waits for a refill"
-    assert _content(_plan(design, plan, parts=3)) == _content(whole)
+    assert plan_content(_plan(design, plan, parts=3)) == plan_content(whole)

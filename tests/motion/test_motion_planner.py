@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from motion_cases import backend, planned, roofed, task_plan
+from motion_cases import backend, plan_content, planned, roofed, task_plan
 
 from p2p_core.bricks import BrickDesign
 from p2p_core.motion.scene import Box, Scene
@@ -46,11 +46,7 @@ class MotionPlanFile:
 def test_same_seed_same_plan() -> None:
     design, plan, first = planned("tower", seed=5)
     again = RRTConnectPlanner().plan(design, plan, backend().world(design), 5)
-
-    def content(motion):  # type: ignore[no-untyped-def]  # all but the time taken
-        return [s.model_dump(exclude={"planning_time_s"}) for s in motion.segments]
-
-    assert content(again) == content(first)
+    assert plan_content(again) == plan_content(first)
 
 
 def test_velocity_limits_come_from_the_urdf_scaled() -> None:
