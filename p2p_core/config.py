@@ -63,8 +63,9 @@ class RunSettings(_Strict):
     max_prompt_chars: int = Field(default=2000, ge=1)
     task_runner: TaskRunnerSettings = TaskRunnerSettings()
     max_candidates_tried: int = Field(
-        default=3, ge=1, le=64,
-        description="best-ranked candidates taken through the robot chain before giving up",
+        default=8, ge=1, le=64,
+        description="best-ranked candidates taken through the robot chain before giving up "
+        "(the first that passes every stage ends the search)",
     )
     reallocations: int = Field(
         default=4, ge=0, le=50,

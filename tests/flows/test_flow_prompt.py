@@ -31,6 +31,10 @@ def test_default_run_folder_holds_everything_and_a_rerun_is_all_cache_hits(
                               return_state=True)
     summary = RunSummary.model_validate(state.result())
     assert summary.status == "completed" and summary.stable is True
+    # the main job ends in a product: the first candidate in ranked order that every stage
+    # passes is planned and built in the digital twin; those tried before it say why not
+    assert summary.buildable is True and summary.simulated is True
+    assert all(f.stage and f.reason for f in summary.fallbacks)
     files = set(summary.files.values())
     heads = load_config(None).run.heads
     for index in range(heads):
@@ -43,7 +47,8 @@ def test_default_run_folder_holds_everything_and_a_rerun_is_all_cache_hits(
     on_disk = RunSummary.load(run_dir / "summary.json")
     assert on_disk == summary
     ranking = json.loads((run_dir / "ranking.json").read_text())
-    assert ranking["entries"][0]["candidate"] == summary.best or summary.fallbacks
+    ranked = [entry["candidate"] for entry in ranking["entries"]]
+    assert [f.candidate for f in summary.fallbacks] == ranked[:ranked.index(summary.best)]
     assert task_states(state.state_details.flow_run_id).count("Completed") >= heads
 
     again = prompt_to_product(prompt="a small table", config=config, run_dir=str(run_dir),
