@@ -70,8 +70,10 @@ def test_run_command_prints_the_contract_keys(prefect_api_url, tmp_path):
                      "--json", env={"PREFECT_API_URL": prefect_api_url})
     assert result.code == 0, result.stderr
     data = json.loads(result.stdout)
-    assert {"run_dir", "status", "best", "buildable", "times_s"} <= set(data)
+    assert {"run_dir", "status", "best", "buildable", "simulated", "times_s"} <= set(data)
     assert (Path(data["run_dir"]) / "summary.json").exists()
+    # the digital twin runs only on a design the robots can build
+    assert data["simulated"] is None or data["buildable"] is True
 
 
 def test_run_refuses_a_blank_or_huge_prompt_before_starting(tmp_path):
