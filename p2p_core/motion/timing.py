@@ -43,7 +43,8 @@ class PathProfile:
     def s_at(self, t: Array) -> Array:
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
         if self.duration_s <= 0:
-            return np.ones_like(t)
+            ones: Array = np.ones_like(t)
+            return ones
         ramp, a, v, total = self.ramp_s, self.accel, self.speed, self.duration_s
         up = 0.5 * a * t**2
         cruise = 0.5 * a * ramp**2 + v * (t - ramp)
@@ -55,7 +56,8 @@ class PathProfile:
         """Inverse of :meth:`s_at`."""
         s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
         if self.duration_s <= 0:
-            return np.zeros_like(s)
+            zeros: Array = np.zeros_like(s)
+            return zeros
         ramp, a, v, total = self.ramp_s, self.accel, self.speed, self.duration_s
         s_ramp = 0.5 * a * ramp**2
         up = np.sqrt(2.0 * s / a)

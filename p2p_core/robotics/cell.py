@@ -263,7 +263,8 @@ def half_extents(kind: str, size: tuple[float, ...], rotation: Array,
         return result
     radius, length = size
     along = np.abs(rotation[..., rows, 2])
-    return along * length / 2.0 + radius * np.sqrt(np.clip(1.0 - along**2, 0.0, 1.0))
+    reach: Array = along * length / 2.0 + radius * np.sqrt(np.clip(1.0 - along**2, 0.0, 1.0))
+    return reach
 
 
 def _default_clearance_links(chain: KinematicChain) -> tuple[str, ...]:

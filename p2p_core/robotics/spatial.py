@@ -32,7 +32,8 @@ def rot_z(angle: float) -> Array:
 
 
 def rpy_to_matrix(roll: float, pitch: float, yaw: float) -> Array:
-    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+    result: Array = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+    return result
 
 
 def pose(rotation: Array | None = None, translation: Array | Sequence[float] | None = None
