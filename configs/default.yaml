@@ -30,6 +30,9 @@ stability: {name: piqp, params: {}}
 sequencer: {name: disassembly, params: {time_budget_s: 20.0, small_press: true,
                                         support_from_below_min_layer: 7,
                                         top_hold_min_distance_studs: 16.0}}
+# When the sequencer finds no order, the repairer edits the design (re-tiles around the
+# bricks it cannot place, props their presses) and the sequencer judges again (docs/repair.md).
+repairer: {name: retile, params: {}}
 allocator: {name: milp, params: {}}   # supply: the cell's auto (single bricks or stations, docs/workcell.md)
 motion_planner: {name: rrtconnect, params: {}}
 scheduler: {name: tpg, params: {}}

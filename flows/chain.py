@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from p2p_core.artifact import Artifact
+from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.runs import RunFolder
 from p2p_flows import tasks
@@ -21,10 +22,16 @@ from p2p_flows.stages import Stages
 
 @dataclass
 class ChainResult:
+    design: BrickDesign
     artifacts: dict[str, Artifact] = field(default_factory=dict)
     times_s: dict[str, float] = field(default_factory=dict)
     failed_stage: str | None = None
     reason: str = ""
+
+    @property
+    def repaired(self) -> bool:
+        """The design taken on is the repairer's, not the one given."""
+        return bool(getattr(self.artifacts.get("repair"), "repaired", False))
 
     @property
     def stable(self) -> bool | None:
@@ -55,10 +62,10 @@ def _verdict(stage: str, artifact: Any) -> str | None:
     return None
 
 
-def _move(stages: Stages, design: BrickDesign, result: ChainResult, folder: RunFolder,
-          prefix: str) -> Any:
+def _move(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -> Any:
     """The motion plan, re-allocating without each choice it fails on; the task plan kept
     (and its file) is the one the motions were planned for."""
+    design = result.design
     sequence = result.artifacts["sequence"]
     moved = stages.move(
         design, sequence, result.artifacts["allocation"],
@@ -70,19 +77,45 @@ def _move(stages: Stages, design: BrickDesign, result: ChainResult, folder: RunF
     return moved.motion
 
 
-def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: str) -> ChainResult:
-    result = ChainResult()
+def _repair(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -> str | None:
+    """After a failed sequence: the repairer's design and order take over when it found one
+    (the original stays in the run folder); the reason the chain stops otherwise."""
+    start = time.perf_counter()
+    report = tasks.repair(stages, result.design)
+    result.times_s["repair"] = time.perf_counter() - start
+    result.artifacts["repair"] = report
+    folder.artifact(f"{prefix}repair", report, f"{prefix}repair.json")
+    if not report.buildable:
+        progress("repair", f"{prefix.rstrip('-') or 'design'}: no edit made it buildable "
+                 f"({result.times_s['repair']:.1f}s)")
+        return f"{result.reason}; repair: {report.reason}"
+    folder.design(f"{prefix}repaired", report.design, f"{prefix}repaired")
+    result.design = report.design
+    result.artifacts["sequence"] = report.sequence
+    folder.artifact(f"{prefix}sequence", report.sequence, f"{prefix}sequence.json")
+    progress("repair", f"{prefix.rstrip('-') or 'design'}: {len(report.edits)} edits, "
+             f"{report.bricks_changed} bricks changed ({result.times_s['repair']:.1f}s)")
+    return None
+
+
+def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: str,
+              given: AssemblySequence | None = None) -> ChainResult:
+    """``given``: the order the generator checked while it made the design, replayed before
+    any search; a design whose generator already tried to make it buildable and found no
+    order (``given`` not found) is not repaired again."""
+    result = ChainResult(design=design)
+    repair = stages.enabled("repairer") and (given is None or given.found)
     steps = (
-        ("stability", "stability", lambda: tasks.verify(stages, design)),
-        ("sequence", "sequencer", lambda: tasks.sequence(stages, design)),
+        ("stability", "stability", lambda: tasks.verify(stages, result.design)),
+        ("sequence", "sequencer", lambda: tasks.sequence(stages, result.design, given)),
         ("allocation", "allocator",
-         lambda: tasks.allocate(stages, design, result.artifacts["sequence"])),
-        ("motion", "motion_planner", lambda: _move(stages, design, result, folder, prefix)),
+         lambda: tasks.allocate(stages, result.design, result.artifacts["sequence"])),
+        ("motion", "motion_planner", lambda: _move(stages, result, folder, prefix)),
         ("tpg", "scheduler",
          lambda: tasks.schedule(stages, result.artifacts["allocation"],
                                 result.artifacts["motion"])),
         ("simulation", "robot",
-         lambda: tasks.simulate(stages, design, result.artifacts["motion"],
+         lambda: tasks.simulate(stages, result.design, result.artifacts["motion"],
                                 result.artifacts["tpg"])),
     )
     for stage, plugin_stage, call in steps:
@@ -96,6 +129,9 @@ def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: st
         reason = _verdict(stage, artifact)
         progress(stage, f"{prefix.rstrip('-') or 'design'}: "
                  f"{reason or 'ok'} ({result.times_s[stage]:.1f}s)")
+        if reason is not None and stage == "sequence" and repair:
+            result.reason = reason
+            reason = _repair(stages, result, folder, prefix)
         if reason is not None:
             result.failed_stage, result.reason = stage, reason
             break

@@ -33,7 +33,7 @@ def run_design(config: P2PConfig, design_file: Path, run_dir: Path) -> RunSummar
         run_dir=str(run_dir), design_file=str(design_file), seed=config.run.seed,
         config_hash=config.fingerprint(), status="completed", best=0,
         stable=chain.stable, buildable=chain.buildable, simulated=chain.simulated,
-        files=folder.files, times_s=times,
+        repaired=chain.repaired, files=folder.files, times_s=times,
         error=f"{chain.failed_stage}: {chain.reason}" if chain.failed_stage else None,
     )
     summary.save(run_dir / "summary.json")

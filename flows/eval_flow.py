@@ -116,8 +116,9 @@ class _PromptRun:
     def chain(self, k: int) -> _Tried:
         if k not in self.tried:
             try:
-                result = run_chain(self.stages, self.candidates[k].design, self.folder,
-                                   prefix=f"c{k}-")
+                candidate = self.candidates[k]
+                result = run_chain(self.stages, candidate.design, self.folder,
+                                   prefix=f"c{k}-", given=candidate.build_order)
                 self.tried[k] = _Tried(result, None)
             except Exception as exc:  # a crashing stage fails this candidate, visibly
                 self.tried[k] = _Tried(None, f"candidate {k}: {exc.__class__.__name__}: {exc}")

@@ -17,6 +17,7 @@ from prefect.task_runners import ThreadPoolTaskRunner
 
 from p2p_core.artifacts import Candidate, RunSummary
 from p2p_core.artifacts.run import Fallback
+from p2p_core.chain_order import verified_first
 from p2p_core.config import P2PConfig
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import RunFolder, new_run_dir
@@ -55,12 +56,12 @@ def _publish(summary: RunSummary, candidates: list[Candidate], scores: dict[int,
     create_markdown_artifact(key="p2p-run-summary", markdown="\n".join(lines))
 
 
-def _best_heatmap(stages: Stages, folder: RunFolder, best: Candidate, chain: ChainResult) -> None:
+def _best_heatmap(stages: Stages, folder: RunFolder, chain: ChainResult) -> None:
     report = chain.artifacts.get("stability")
     if report is None or not stages.enabled("renderer"):
         return
     scores = tuple(getattr(report, "scores", ()))
-    folder.binary("best.heatmap", "best-heatmap.png", tasks.render(stages, best.design, scores))
+    folder.binary("best.heatmap", "best-heatmap.png", tasks.render(stages, chain.design, scores))
 
 
 def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
@@ -107,11 +108,13 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
         order = [e.candidate for e in ranking.entries]
         progress("rank", f"best first: {order}")
         scores = {e.candidate: e.score for e in ranking.entries}
+    order = verified_first(order, candidates)
     fallbacks: list[Fallback] = []
     chains = {}
     for index in order[: config.run.max_candidates_tried]:
         chain = chains[index] = run_chain(stages, candidates[index].design, folder,
-                                          prefix=f"c{index}-")
+                                          prefix=f"c{index}-",
+                                          given=candidates[index].build_order)
         for stage, seconds in chain.times_s.items():
             times[stage] = times.get(stage, 0.0) + seconds
         if chain.failed_stage is None:
@@ -119,14 +122,14 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
         fallbacks.append(Fallback(candidate=index, stage=chain.failed_stage, reason=chain.reason))
     passed = [i for i, c in chains.items() if c.failed_stage is None]
     best = passed[0] if passed else order[0]
-    folder.design("best", candidates[best].design, "best")
-    _best_heatmap(stages, folder, candidates[best], chains[best])
+    folder.design("best", chains[best].design, "best")
+    _best_heatmap(stages, folder, chains[best])
     times["total"] = sum(v for k, v in times.items() if k != "total")
     summary = RunSummary(
         run_dir=str(run_dir), prompt=prompt, seed=config.run.seed,
         config_hash=config.fingerprint(), status="completed", best=best,
         stable=chains[best].stable, buildable=chains[best].buildable,
-        simulated=chains[best].simulated,
+        simulated=chains[best].simulated, repaired=chains[best].repaired,
         files=folder.files, times_s=times, fallbacks=tuple(fallbacks),
         error="; ".join(head_errors) or None,
     )

@@ -6,6 +6,7 @@ the same with and without Prefect. No algorithm lives here.
 
 from __future__ import annotations
 
+import inspect
 import threading
 from collections.abc import Callable
 from typing import Any
@@ -17,6 +18,7 @@ from p2p_core.artifacts import (
     ExecutionReport,
     MotionPlan,
     Ranking,
+    RepairReport,
     StabilityReport,
     TaskPlan,
     TemporalPlanGraph,
@@ -29,8 +31,8 @@ from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
 
 STAGE_ORDER = (
-    "generator", "ranker", "stability", "sequencer", "allocator", "motion_planner",
-    "scheduler", "robot",
+    "generator", "ranker", "stability", "sequencer", "repairer", "allocator",
+    "motion_planner", "scheduler", "robot",
 )
 
 
@@ -69,9 +71,10 @@ class Stages:
         return choice.name if choice is not None else None
 
     def constraints(self) -> Constraints:
+        sequencer = self.plugin("sequencer") if self.enabled("sequencer") else None
         return Constraints(
             stability=self.plugin("stability"), inventory=self.config.inventory,
-            world=self.config.run.world,
+            world=self.config.run.world, sequencer=sequencer,
         )
 
     # -- one method per stage ---------------------------------------------------------------
@@ -88,11 +91,24 @@ class Stages:
         report: StabilityReport = self.plugin("stability").check(design)
         return report
 
-    def sequence(self, design: BrickDesign) -> AssemblySequence:
-        sequence: AssemblySequence = self.plugin("sequencer").sequence(
-            design, self.plugin("stability"), self.config.run.seed
-        )
+    def sequence(self, design: BrickDesign,
+                 given: AssemblySequence | None = None) -> AssemblySequence:
+        """The sequencer's order; ``given`` (the generator's) is handed to a sequencer that
+        takes one, to replay before it searches."""
+        sequencer = self.plugin("sequencer")
+        args = (design, self.plugin("stability"), self.config.run.seed)
+        if given is not None and "given" in inspect.signature(sequencer.sequence).parameters:
+            replayed: AssemblySequence = sequencer.sequence(*args, given=given)
+            return replayed
+        sequence: AssemblySequence = sequencer.sequence(*args)
         return sequence
+
+    def repair(self, design: BrickDesign) -> RepairReport:
+        report: RepairReport = self.plugin("repairer").repair(
+            design, self.plugin("sequencer"), self.plugin("stability"), self.config.run.seed,
+            self.config.inventory,
+        )
+        return report
 
     def allocate(self, design: BrickDesign, sequence: AssemblySequence,
                  avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:

@@ -21,6 +21,7 @@ from p2p_core.artifacts import (
     ExecutionReport,
     MotionPlan,
     Ranking,
+    RepairReport,
     StabilityReport,
     TaskPlan,
     TemporalPlanGraph,
@@ -40,8 +41,10 @@ def _jsonable(value: Any) -> Any:
 
 
 TASK_STAGES = {
-    "generate": ("generator", "stability"), "render": ("renderer",), "rank": ("ranker",),
+    "generate": ("generator", "stability", "sequencer"), "render": ("renderer",),
+    "rank": ("ranker",),
     "verify": ("stability",), "sequence": ("sequencer", "stability"),
+    "repair": ("repairer", "sequencer", "stability"),
     "allocate": ("allocator",), "plan-motion": ("motion_planner", "robot"),
     "schedule": ("scheduler", "robot"), "simulate": ("robot",),
 }
@@ -94,8 +97,14 @@ def verify(stages: Stages, design: BrickDesign) -> StabilityReport:
 
 
 @_stage_task("sequence")
-def sequence(stages: Stages, design: BrickDesign) -> AssemblySequence:
-    return stages.sequence(design)
+def sequence(stages: Stages, design: BrickDesign,
+             given: AssemblySequence | None = None) -> AssemblySequence:
+    return stages.sequence(design, given)
+
+
+@_stage_task("repair")
+def repair(stages: Stages, design: BrickDesign) -> RepairReport:
+    return stages.repair(design)
 
 
 @_stage_task("allocate")

@@ -95,6 +95,9 @@ class P2PConfig(_Strict):
             "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7,
             "top_hold_min_distance_studs": 16.0})
     )
+    # Used when the sequencer finds no order: minimal edits (re-tiling, props) that the same
+    # sequencer then judges; null: a design with no order stays unbuildable.
+    repairer: PluginChoice | None = _default("retile")
     # The supply follows the cell's mode (auto: single bricks, stations for long sequences
     # or where single bricks do not fit; docs/workcell.md).
     allocator: PluginChoice | None = _default("milp")
@@ -104,7 +107,7 @@ class P2PConfig(_Strict):
     renderer: PluginChoice | None = _default("raster")
 
     def stage_choices(self) -> dict[str, PluginChoice]:
-        stages = ("generator", "ranker", "stability", "sequencer", "allocator",
+        stages = ("generator", "ranker", "stability", "sequencer", "repairer", "allocator",
                   "motion_planner", "scheduler", "robot", "renderer")
         return {s: c for s in stages if (c := getattr(self, s)) is not None}
 

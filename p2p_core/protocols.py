@@ -16,6 +16,7 @@ from p2p_core.artifacts import (
     ExecutionReport,
     MotionPlan,
     Ranking,
+    RepairReport,
     StabilityReport,
     TaskPlan,
     TemporalPlanGraph,
@@ -41,6 +42,12 @@ class GenerationConstraints(Protocol):
 
     @property
     def stability(self) -> StabilityChecker: ...
+
+    @property
+    def sequencer(self) -> Sequencer | None:
+        """The configured sequencer, for a generator that checks build orders as it makes a
+        design (None: none is configured)."""
+        ...
 
 
 @runtime_checkable
@@ -141,13 +148,32 @@ class Renderer(Protocol):
 
 @runtime_checkable
 class Sequencer(Protocol):
-    """``p2p.sequencers``: a physically executable assembly order, or why there is none."""
+    """``p2p.sequencers``: a physically executable assembly order, or why there is none.
+
+    Optional: ``with_time_budget(seconds) -> Sequencer``, the same rules with a shorter
+    search, which generators use for their quick check while they make a design.
+    """
 
     name: str
 
     def sequence(
         self, design: BrickDesign, stability: StabilityChecker, seed: int
     ) -> AssemblySequence: ...
+
+
+@runtime_checkable
+class Repairer(Protocol):
+    """``p2p.repairers``: edit a design the sequencer finds no order for until it finds one.
+
+    The sequencer and the checker are injected and judge every edit; the report carries the
+    design the order is for (the original when no edit helped), every edit, and why not.
+    A repairer never writes over its input.
+    """
+
+    name: str
+
+    def repair(self, design: BrickDesign, sequencer: Sequencer, stability: StabilityChecker,
+               seed: int, inventory: Inventory = ...) -> RepairReport: ...
 
 
 @runtime_checkable

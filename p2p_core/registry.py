@@ -29,6 +29,7 @@ GROUPS: dict[str, str] = {
     "generator": "p2p.generators",
     "ranker": "p2p.rankers",
     "stability": "p2p.stability",
+    "repairer": "p2p.repairers",
     "sequencer": "p2p.sequencers",
     "allocator": "p2p.allocators",
     "motion_planner": "p2p.motion_planners",

@@ -18,6 +18,7 @@ COMMANDS = (
     "schema",
     "stability",
     "sequence",
+    "repair",
     "render",
     "generate",
     "allocate",

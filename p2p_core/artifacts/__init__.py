@@ -10,6 +10,7 @@ from p2p_core.artifacts.candidate import Candidate
 from p2p_core.artifacts.execution import ExecutionReport
 from p2p_core.artifacts.motion import MotionPlan
 from p2p_core.artifacts.ranking import Ranking
+from p2p_core.artifacts.repair import RepairEdit, RepairReport
 from p2p_core.artifacts.run import RunSummary
 from p2p_core.artifacts.sequence import AssemblySequence
 from p2p_core.artifacts.stability import StabilityReport
@@ -22,7 +23,7 @@ ARTIFACT_TYPES: dict[str, type[Artifact]] = {
     cls.model_fields["kind"].default: cls
     for cls in (
         BrickDesign, Candidate, Ranking, StabilityReport, AssemblySequence, TaskPlan,
-        MotionPlan, TemporalPlanGraph, ExecutionReport, RunSummary,
+        MotionPlan, TemporalPlanGraph, ExecutionReport, RunSummary, RepairReport,
     )
 }
 
@@ -43,6 +44,6 @@ def load_artifact(path: str | Path) -> Artifact:
 
 __all__ = [
     "ARTIFACT_TYPES", "Artifact", "AssemblySequence", "BrickDesign", "Candidate",
-    "ExecutionReport", "MotionPlan", "Ranking", "RunSummary", "StabilityReport", "TaskPlan",
-    "TemporalPlanGraph", "load_artifact",
+    "ExecutionReport", "MotionPlan", "Ranking", "RepairEdit", "RepairReport", "RunSummary",
+    "StabilityReport", "TaskPlan", "TemporalPlanGraph", "load_artifact",
 ]

@@ -7,6 +7,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from p2p_core.artifact import Artifact
+from p2p_core.artifacts.sequence import AssemblySequence
 from p2p_core.bricks import BrickDesign
 
 
@@ -27,6 +28,9 @@ class Candidate(Artifact):
     confidence: float | None = Field(default=None, description="e.g. mean log-probability")
     stop_reason: str | None = None
     warnings: tuple[str, ...] = ()
+    build_order: AssemblySequence | None = Field(
+        default=None, description="an executable order the generator found for ``design`` "
+        "while making it (the sequencer replays it before searching); None: not checked")
     metrics: dict[str, float] = Field(
         default_factory=dict,
         description="generator-specific measurements, e.g. voxel_iou, added_voxels",

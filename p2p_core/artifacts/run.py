@@ -28,6 +28,9 @@ class RunSummary(Artifact):
     stable: bool | None = Field(default=None, description="the best design's verdict")
     buildable: bool = False
     simulated: bool | None = None
+    repaired: bool | None = Field(default=None, description="the best design is the "
+                                  "repairer's edit of the one generated or given (the "
+                                  "original stays in the run folder)")
     files: dict[str, str] = Field(default_factory=dict, description="role -> relative path")
     times_s: dict[str, float] = Field(default_factory=dict)
     fallbacks: tuple[Fallback, ...] = ()

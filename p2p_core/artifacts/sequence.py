@@ -91,3 +91,5 @@ class AssemblySequence(Artifact):
     states_expanded: int = Field(default=0, description="sub-structures the search expanded")
     backtracks: int = 0
     timed_out: bool = False
+    replayed: bool = Field(default=False, description="the order was given (by the generator "
+                           "that made the design) and replayed here instead of searched")

@@ -42,6 +42,9 @@ class HeadPlan:
     world: WorldSize = field(default_factory=WorldSize)
     allow: tuple[str, ...] | None = None
     deny: tuple[str, ...] = ()
+    # the sequencer a generator checks build orders with (None: designs are not checked)
+    sequencer: str | None = None
+    sequencer_params: dict[str, Any] = field(default_factory=dict)
 
     def build(self) -> tuple[Any, Constraints]:
         allow = list(self.allow) if self.allow is not None else None
@@ -49,8 +52,10 @@ class HeadPlan:
                                     allow=allow, deny=self.deny)
         checker = registry.create("stability", self.stability, self.stability_params,
                                   allow=allow, deny=self.deny)
+        sequencer = (None if self.sequencer is None else registry.create(
+            "sequencer", self.sequencer, self.sequencer_params, allow=allow, deny=self.deny))
         return generator, Constraints(stability=checker, inventory=self.inventory,
-                                      world=self.world)
+                                      world=self.world, sequencer=sequencer)
 
 
 @dataclass(frozen=True)

@@ -37,13 +37,14 @@ def floating_components(bricks: list[Brick]) -> list[list[int]]:
     return DesignGeometry(BrickDesign(bricks=tuple(bricks))).floating()
 
 
-def _region(bricks: list[Brick], seeds: Iterable[int]) -> set[int]:
-    """The seed bricks plus every brick within the margin, one layer above and below."""
+def region_around(bricks: list[Brick], seeds: Iterable[int]) -> set[int]:
+    """The seed bricks plus every movable brick within the margin, one layer above and
+    below (a fixed pedestal brick is never re-bricked)."""
     boxes = [bricks[i] for i in seeds]
     chosen: set[int] = set()
     for index, other in enumerate(bricks):
         for b in boxes:
-            if abs(other.z - b.z) <= 1 and (
+            if not other.fixed and abs(other.z - b.z) <= 1 and (
                 other.x < b.x + b.h + REGION_MARGIN and b.x - REGION_MARGIN < other.x + other.h
                 and other.y < b.y + b.w + REGION_MARGIN
                 and b.y - REGION_MARGIN < other.y + other.w
@@ -57,7 +58,14 @@ def rebrick(bricks: list[Brick], failing: Iterable[int], inventory: Inventory,
             rng: np.random.Generator, shape: tuple[int, int, int],
             weights: TilingWeights | None = None) -> tuple[list[Brick], int]:
     """Tile the failing region again; returns the bricks and how many were removed."""
-    region = _region(bricks, failing)
+    return retile_region(bricks, region_around(bricks, failing), inventory, rng, shape, weights)
+
+
+def retile_region(bricks: list[Brick], region: set[int], inventory: Inventory,
+                  rng: np.random.Generator, shape: tuple[int, int, int],
+                  weights: TilingWeights | None = None) -> tuple[list[Brick], int]:
+    """Tile the cells of the ``region`` bricks again (the same voxels, a new layout with
+    fresh seeded noise); returns the bricks and how many were removed."""
     if not region:
         return bricks, 0
     kept = [b for i, b in enumerate(bricks) if i not in region]
@@ -134,7 +142,7 @@ def thicken(bricks: list[Brick], component: list[int], inventory: Inventory,
     top = max(bricks[i].z for i in component)
     if top + 1 >= shape[2]:
         return bricks, 0
-    region = {i for i in _region(bricks, [i for i in component if bricks[i].z == top])
+    region = {i for i in region_around(bricks, [i for i in component if bricks[i].z == top])
               if bricks[i].z == top}
     grid = occupancy(bricks, shape)
     new = np.zeros(shape, bool)

@@ -20,7 +20,7 @@ from p2p_core.learning.config import DataConfig, FileSource, SyntheticSource
 from p2p_core.learning.examples import RawStructure
 from p2p_core.learning.readers import expand_paths, read_stabletext2brick
 from p2p_core.learning.synthetic import synthetic_structures
-from p2p_core.protocols import StabilityChecker
+from p2p_core.protocols import Sequencer, StabilityChecker
 
 Row = RawStructure | Rejection
 
@@ -32,6 +32,7 @@ class Constraints:
     inventory: Inventory
     world: WorldSize
     stability: StabilityChecker
+    sequencer: Sequencer | None = None  # training structures need no build order
 
 
 def file_rows(source: FileSource, base_dir: Path) -> Iterator[Row]:

@@ -13,12 +13,13 @@ import time
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from p2p_core.artifacts import Candidate
+from p2p_core.artifacts import AssemblySequence, Candidate, RepairReport
 from p2p_core.errors import StageError
 from p2p_core.generation.build import BuildResult, RepairBudget, build_design
 from p2p_core.generation.prompt import MAX_PROMPT_CHARS, PromptSpec, parse_prompt
 from p2p_core.generation.shapes import draw
 from p2p_core.protocols import GenerationConstraints
+from p2p_core.repair import RepairSettings, repair_design
 from p2p_core.validation import design_problems
 
 
@@ -31,6 +32,19 @@ class ProceduralParams(BaseModel):
     connect_rounds: int = Field(default=6, ge=0, description="connectivity repairs per layout")
     stability_checks: int = Field(default=3, ge=1, description="solver calls per layout")
     layouts: int = Field(default=3, ge=1, description="fresh layouts before giving up")
+    buildable: bool = Field(default=True, description="with a sequencer configured, check the "
+                            "build order of each stable design and re-tile or prop the "
+                            "bricks it cannot place (the candidate carries the order)")
+    buildability_rounds: int = Field(default=6, ge=1, le=32,
+                                     description="edit rounds for buildability at most")
+    buildability_budget_s: float = Field(default=20.0, gt=0,
+                                         description="no new edit round after this")
+    buildability_search_s: float = Field(
+        default=5.0, gt=0, description="time budget of each build-order search, where the "
+        "sequencer can shorten its own (``with_time_budget``)")
+    buildability_max_share: float = Field(default=0.4, gt=0, le=1,
+                                          description="most bricks edits may change, as a "
+                                                      "share of the design")
 
 
 class ProceduralGenerator:
@@ -55,11 +69,55 @@ class ProceduralGenerator:
             meta={"category": spec.category, "prompt_match": spec.match,
                   "shape": shape.params, "seed": seed},
         )
-        problems = design_problems(result.design, constraints.inventory, constraints.world)
+        repair = self._buildable(result, constraints, seed)
+        design = repair.design if repair is not None and repair.buildable else result.design
+        problems = design_problems(design, constraints.inventory, constraints.world)
         if problems:  # the tiler only places inventory bricks in free cells: this is a bug
             raise StageError(problems[0], stage="generator", plugin=self.name, item=prompt)
-        return _candidate(prompt, seed, spec, result, self.params, self.name,
-                          time.perf_counter() - started, int(shape.voxels.sum()))
+        candidate = _candidate(prompt, seed, spec, result, self.params, self.name,
+                               time.perf_counter() - started, int(shape.voxels.sum()))
+        return with_build_order(candidate, repair) if repair is not None else candidate
+
+    def _buildable(self, result: BuildResult, constraints: GenerationConstraints,
+                   seed: int) -> RepairReport | None:
+        """The stable design's build order, re-tiling or propping what the configured
+        sequencer cannot place; None when no sequencer is configured or it is unstable."""
+        sequencer = getattr(constraints, "sequencer", None)
+        if not (self.params.buildable and result.stable and sequencer is not None):
+            return None
+        p = self.params
+        settings = RepairSettings(rounds=p.buildability_rounds,
+                                  time_budget_s=p.buildability_budget_s,
+                                  max_share_changed=p.buildability_max_share)
+        quick = getattr(sequencer, "with_time_budget", None)
+        if quick is not None:
+            sequencer = quick(p.buildability_search_s)
+        return repair_design(
+            result.design, lambda d: sequencer.sequence(d, constraints.stability, seed),
+            constraints.inventory, seed, settings, repairer=f"{self.name}-buildability")
+
+
+def with_build_order(candidate: Candidate, repair: RepairReport) -> Candidate:
+    """The candidate with the design its order is for, the order, and the edits counted."""
+    order: AssemblySequence | None = repair.sequence
+    rejected = dict(candidate.rejected)
+    removed = sum(e.bricks_removed for e in repair.edits)
+    if removed:
+        rejected["buildability"] = removed
+    metrics = {**candidate.metrics, "buildability_edits": float(len(repair.edits)),
+               "buildability_bricks_changed": float(repair.bricks_changed),
+               "buildability_voxels_added": float(repair.voxels_added),
+               "buildability_time_s": repair.time_s}
+    warnings = candidate.warnings
+    if not repair.buildable:
+        warnings = (*warnings, f"no build order the cell can execute: {repair.reason}")
+    elif repair.edits:
+        warnings = (*warnings, f"{len(repair.edits)} edits for buildability "
+                               f"({repair.bricks_changed} bricks changed, "
+                               f"{repair.voxels_added} voxels added)")
+    return candidate.model_copy(update={
+        "design": repair.design, "build_order": order, "rejected": rejected,
+        "metrics": metrics, "warnings": warnings})
 
 
 def _warnings(spec: PromptSpec, result: BuildResult) -> tuple[str, ...]:

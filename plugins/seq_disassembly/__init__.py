@@ -6,14 +6,17 @@ without any plugin); this class owns the settings a config can change.
 
 from __future__ import annotations
 
+import time
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
+from p2p_core.errors import DesignError
 from p2p_core.protocols import StabilityChecker
-from p2p_core.sequencing import SearchSettings, ToolSide, sequence_design
+from p2p_core.sequencing import SearchSettings, ToolSide, replay_sequence, sequence_design
+from p2p_core.sequencing.cell_rules import cell_rule_problems
 
 
 class DisassemblyParams(BaseModel):
@@ -90,10 +93,50 @@ class DisassemblySequencer:
             press_options=p.press_options,
         )
 
+    def with_time_budget(self, seconds: float) -> DisassemblySequencer:
+        """The same rules with a shorter search, for a quick check while a design is made:
+        the time budget capped at ``seconds``, and the give-up count cut in proportion."""
+        p = self.params
+        budget = min(p.time_budget_s, seconds)
+        give_up = p.give_up_after
+        if give_up:
+            give_up = max(4, round(give_up * budget / p.time_budget_s))
+        return DisassemblySequencer(p.model_copy(update={"time_budget_s": budget,
+                                                        "give_up_after": give_up}))
+
     def sequence(
-        self, design: BrickDesign, stability: StabilityChecker, seed: int
+        self, design: BrickDesign, stability: StabilityChecker, seed: int,
+        given: AssemblySequence | None = None,
     ) -> AssemblySequence:
+        """An order for ``design``: ``given`` (one found while the design was made) when it
+        replays under these rules, else one searched for."""
+        if given is not None and given.found:
+            replayed = self.replay(design, given, stability)
+            if replayed is not None:
+                return replayed
         return sequence_design(design, stability, seed, self.settings(), sequencer=self.name)
+
+    def replay(self, design: BrickDesign, given: AssemblySequence,
+               stability: StabilityChecker) -> AssemblySequence | None:
+        """``given`` marked replayed when every step passes the independent replay and the
+        cell's support rules; None when any fails."""
+        p = self.params
+        started = time.perf_counter()
+        if cell_rule_problems(given, p.support_from_below_min_layer,
+                              p.top_hold_min_distance_studs):
+            return None
+        try:
+            report = replay_sequence(design, given, stability, press_mass_kg=p.press_mass_kg,
+                                     place_up_clearance_layers=p.place_up_clearance_layers,
+                                     tool_side_studs=p.tool_side_studs,
+                                     tool_side_layers=p.tool_side_layers)
+        except DesignError:  # an order for another design: a press lands inside a brick
+            return None
+        if not report.ok:
+            return None
+        return given.model_copy(update={
+            "replayed": True, "time_s": time.perf_counter() - started,
+            "stability_evaluations": report.evaluations, "sequencer": self.name})
 
 
 __all__ = ["DisassemblyParams", "DisassemblySequencer"]

@@ -12,6 +12,8 @@ from p2p_core.artifacts import (
     ARTIFACT_TYPES,
     AssemblySequence,
     Candidate,
+    RepairEdit,
+    RepairReport,
     RunSummary,
     StabilityReport,
     load_artifact,
@@ -38,6 +40,10 @@ def examples() -> list:
                          support=Support(kind="bottom", x=1, y=1, z=0), margin=0.4),
         )),
         RunSummary(run_dir="runs/x", status="completed", files={"best": "best.json"}),
+        RepairReport(buildable=True, repaired=True, design=design, original_bricks=4,
+                     edits=(RepairEdit(kind="prop", targets=(3,), bricks_removed=0,
+                                       bricks_added=1, voxels_added=2, voxels_removed=0),),
+                     bricks_changed=1, share_changed=0.25, voxels_added=2),
     ]
 
 
@@ -53,6 +59,7 @@ def test_every_stage_has_an_artifact_type():
     assert set(ARTIFACT_TYPES) == {
         "BrickDesign", "Candidate", "Ranking", "StabilityReport", "AssemblySequence",
         "TaskPlan", "MotionPlan", "TemporalPlanGraph", "ExecutionReport", "RunSummary",
+        "RepairReport",
     }
 
 

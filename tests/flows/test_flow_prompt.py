@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from p2p_core.artifacts import RunSummary
+from p2p_core.artifacts import Candidate, RunSummary
+from p2p_core.chain_order import verified_first
 from p2p_core.config import load_config
 
 from p2p_test_support import REPO, task_states
@@ -48,7 +49,13 @@ def test_default_run_folder_holds_everything_and_a_rerun_is_all_cache_hits(
     assert on_disk == summary
     ranking = json.loads((run_dir / "ranking.json").read_text())
     ranked = [entry["candidate"] for entry in ranking["entries"]]
-    assert [f.candidate for f in summary.fallbacks] == ranked[:ranked.index(summary.best)]
+    candidates = [Candidate.load(run_dir / f"candidates/{i}.candidate.json")
+                  for i in range(heads)]
+    # the candidates whose generator found a build order go first, in ranked order
+    tried = verified_first(ranked, candidates)
+    assert [f.candidate for f in summary.fallbacks] == tried[:tried.index(summary.best)]
+    assert candidates[tried[0]].build_order is not None
+    assert candidates[summary.best].build_order.found  # type: ignore[union-attr]
     assert task_states(state.state_details.flow_run_id).count("Completed") >= heads
 
     again = prompt_to_product(prompt="a small table", config=config, run_dir=str(run_dir),

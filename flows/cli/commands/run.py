@@ -39,12 +39,13 @@ def run(args: argparse.Namespace) -> int:
 
     flow = prompt_to_product.with_options(task_runner=make_task_runner(config.run.task_runner))
     summary = flow(prompt=prompt, config=config.model_dump(mode="json"), run_dir=str(run_dir))
-    keys = ("run_dir", "status", "best", "buildable", "simulated", "times_s", "fallbacks",
-            "error", "flow_run_id")
+    keys = ("run_dir", "status", "best", "buildable", "simulated", "repaired", "times_s",
+            "fallbacks", "error", "flow_run_id")
     data = {k: summary.get(k) for k in keys}
     twin = {True: "built", False: "failed", None: "not run"}[summary.get("simulated")]
     human = [f"{summary['status']}: {run_dir}", f"best candidate: {summary['best']}, "
-             f"robot-buildable: {summary['buildable']}, digital twin: {twin}"]
+             f"robot-buildable: {summary['buildable']}, digital twin: {twin}"
+             + (" (the repaired design)" if summary.get("repaired") else "")]
     human += [f"  fell back from candidate {f['candidate']} at {f['stage']}: {f['reason']}"
               for f in summary["fallbacks"]]
     human.append("times: " + ", ".join(f"{k} {v:.2f}s" for k, v in summary["times_s"].items()))

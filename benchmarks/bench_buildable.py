@@ -1,0 +1,166 @@
+"""Buildability: how many prompts end in a product the twin builds, and how many outside
+designs can be planned, with the buildability loop (generator check, repair) and without it.
+
+Run: .venv/bin/python benchmarks/bench_buildable.py [--seeds 2] [--prompts N] [--designs N]
+     [--skip-prompts] [--skip-designs]
+
+The baseline, in the same run, is the same code with the loop off: the generator does not
+check build orders (``generator.params.buildable=false``) and there is no repairer
+(``repairer=null``); that is what the project did before. Each prompt runs as a fresh
+``p2p run --json`` process with its own cache; each design goes through the whole chain
+(stability, sequence, [repair], allocation, motion, TPG, twin) in process.
+
+Targets (2-core machine): >= 95 % of prompts buildable, median wall per prompt <= 60 s;
+>= 90 % of the stable shared structures planned (as given or repaired) with a median share
+of changed bricks <= 10 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+STRUCTURES = Path(os.environ.get("P2P_STRUCTURES", REPO.parent / "shared" / "data" /
+                                 "structures"))
+CATEGORY_PROMPTS = (
+    "a wicker basket", "a double bed", "a park bench", "a birdhouse", "a tall bookshelf",
+    "a wine bottle", "a salad bowl", "a school bus", "a camera", "a red sports car",
+    "an armchair", "an acoustic guitar", "a cookie jar", "a coffee mug", "an upright piano",
+    "a flower pot", "a sofa", "a small table", "a tower", "a steam train", "a vessel",
+)
+OPEN_PROMPTS = (
+    "a lighthouse by the sea", "a blue rocket ship", "a castle gate", "a garden stool",
+    "a desk with drawers", "a green dragon", "a little house with a chimney",
+    "a yellow submarine", "a red chair and a small table", "a windmill",
+)
+BASELINE = ("generator.params.buildable=false", "repairer=null")
+
+
+def run_prompt(prompt: str, seed: int, out: Path, overrides: tuple[str, ...]) -> dict:
+    sets = [arg for item in (f"run.seed={seed}", *overrides) for arg in ("--set", item)]
+    start = time.perf_counter()
+    proc = subprocess.run(
+        [sys.executable, "-P", "-m", "p2p_flows.cli.main", "run", prompt, "--out", str(out),
+         "--json", *sets], capture_output=True, text=True, cwd=REPO,
+        env={**os.environ, "PREFECT_API_URL": "",
+             "PREFECT_RESULTS_LOCAL_STORAGE_PATH": str(out / ".p2p-cache")})
+    wall = time.perf_counter() - start
+    try:
+        data = json.loads(proc.stdout)
+    except json.JSONDecodeError:
+        data = {"buildable": False, "simulated": False, "fallbacks": [],
+                "error": proc.stderr.strip().splitlines()[-1:] or ["no output"]}
+    built = bool(data.get("buildable")) and bool(data.get("simulated"))
+    tried = len(data.get("fallbacks") or []) + (1 if data.get("buildable") else 0)
+    return {"wall": wall, "built": built, "tried": tried,
+            "first": len(data.get("fallbacks") or []) == 0 and built,
+            "why": "" if built else _why(data)}
+
+
+def _why(data: dict) -> str:
+    fallbacks = data.get("fallbacks") or []
+    if fallbacks:
+        last = fallbacks[-1]
+        return f"{last.get('stage')}: {str(last.get('reason'))[:70]}"
+    return str(data.get("error") or "twin failed")[:80]
+
+
+def prompt_table(prompts: list[str], seeds: int, tmp: Path) -> None:
+    print(f"\n## prompts ({len(prompts)} x {seeds} seeds), default config")
+    print(f"{'prompt':<34}{'seed':>5}{'base':>6}{'new':>5}{'tried':>6}{'new s':>8}"
+          f"{'base s':>8}  why not (new)")
+    rows = {"base": [], "new": []}
+    for prompt in prompts:
+        for seed in range(seeds):
+            tag = f"{len(rows['new'])}"
+            base = run_prompt(prompt, seed, tmp / f"b{tag}", BASELINE)
+            new = run_prompt(prompt, seed, tmp / f"n{tag}", ())
+            rows["base"].append(base)
+            rows["new"].append(new)
+            print(f"{prompt[:33]:<34}{seed:>5}{_yes(base['built']):>6}{_yes(new['built']):>5}"
+                  f"{new['tried']:>6}{new['wall']:>8.1f}{base['wall']:>8.1f}  {new['why']}",
+                  flush=True)
+    for name, results in rows.items():
+        share = sum(r["built"] for r in results) / len(results)
+        first = sum(r["first"] for r in results) / len(results)
+        wall = statistics.median(r["wall"] for r in results)
+        print(f"{name}: built {share:.0%}, built by the first candidate tried {first:.0%}, "
+              f"median wall {wall:.1f} s")
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"
+
+
+def design_table(limit: int | None, tmp: Path) -> None:
+    from p2p_core.config import load_config
+    from p2p_core.formats import load_design
+    from p2p_flows.design_flow import run_design
+    from p2p_flows.environment import prefect_defaults
+    from p2p_plugins.stability_lp import PiqpStability
+
+    prefect_defaults(results_dir=tmp / "cache")
+    os.environ["PREFECT_RESULTS_PERSIST_BY_DEFAULT"] = "false"
+    checker = PiqpStability()
+    paths = [p for p in sorted(STRUCTURES.glob("*.json"))
+             if checker.check(load_design(p).design).stable][:limit]
+    print(f"\n## designs: the {len(paths)} stable structures of {STRUCTURES}")
+    print(f"{'design':<36}{'base':>6}{'new':>5}{'repaired':>10}{'changed':>9}{'new s':>8}"
+          "  why not (new)")
+    configs = {"base": load_config(None, overrides=["repairer=null"]), "new": load_config(None)}
+    planned = {"base": 0, "new": 0}
+    shares = []
+    for k, path in enumerate(paths):
+        outcome = {}
+        for name, config in configs.items():
+            start = time.perf_counter()
+            summary = run_design(config, path, tmp / f"{name}{k}")
+            outcome[name] = (summary, time.perf_counter() - start)
+            planned[name] += bool(summary.buildable and summary.simulated)
+        new, wall = outcome["new"]
+        share = _share(tmp / f"new{k}")
+        if new.buildable and new.simulated:
+            shares.append(share)
+        print(f"{path.stem[:35]:<36}{_yes(outcome['base'][0].buildable):>6}"
+              f"{_yes(bool(new.buildable and new.simulated)):>5}{_yes(bool(new.repaired)):>10}"
+              f"{share:>9.1%}{wall:>8.1f}  {(new.error or '')[:70]}", flush=True)
+    n = max(len(paths), 1)
+    print(f"base: planned {planned['base'] / n:.0%}; new: planned {planned['new'] / n:.0%}, "
+          f"median share of bricks changed {statistics.median(shares or [0.0]):.1%}")
+
+
+def _share(run_dir: Path) -> float:
+    report = run_dir / "repair.json"
+    if not report.exists():
+        return 0.0
+    return float(json.loads(report.read_text())["share_changed"])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--seeds", type=int, default=2)
+    parser.add_argument("--prompts", type=int, default=None, help="the first N prompts only")
+    parser.add_argument("--designs", type=int, default=None, help="the first N designs only")
+    parser.add_argument("--skip-prompts", action="store_true")
+    parser.add_argument("--skip-designs", action="store_true")
+    args = parser.parse_args()
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    prompts = [*CATEGORY_PROMPTS, *OPEN_PROMPTS][:args.prompts]
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["PREFECT_HOME"] = str(Path(tmp) / "home")
+        if not args.skip_designs:
+            design_table(args.designs, Path(tmp))
+        if not args.skip_prompts:
+            prompt_table(prompts, args.seeds, Path(tmp))
+
+
+if __name__ == "__main__":
+    main()
