@@ -150,7 +150,8 @@ class Renderer(Protocol):
 class Sequencer(Protocol):
     """``p2p.sequencers``: a physically executable assembly order, or why there is none.
 
-    Optional: ``with_time_budget(seconds) -> Sequencer``, the same rules with a shorter
+    Optional: ``quick_check(seconds, place_up_min_layer) -> Sequencer``, the same rules
+    (or stricter: no press from below under that layer) with a shorter
     search, which generators use for their quick check while they make a design.
     """
 

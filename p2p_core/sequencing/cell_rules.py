@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep, Support
+from p2p_core.bricks import BrickDesign
 
 
 def _press_centre(step: AssemblyStep) -> tuple[float, float]:
@@ -26,11 +27,18 @@ def _support_problem(step: AssemblyStep, support: Support, min_layer: int,
     return None
 
 
-def cell_rule_problems(sequence: AssemblySequence, support_from_below_min_layer: int = 0,
-                       top_hold_min_distance_studs: float = 0.0) -> list[str]:
-    """Every support of ``sequence`` (steps and press options) the cell cannot give."""
+def cell_rule_problems(design: BrickDesign, sequence: AssemblySequence,
+                       support_from_below_min_layer: int = 0,
+                       top_hold_min_distance_studs: float = 0.0,
+                       place_up_min_layer: int = 0) -> list[str]:
+    """Every support of ``sequence`` (steps and press options) the cell cannot give, and
+    every press from below lower than the cell's tools reach."""
     problems = []
     for step in sequence.steps:
+        z = design.bricks[step.brick].z if 0 <= step.brick < len(design.bricks) else 0
+        if step.skill == "place_up" and z < place_up_min_layer:
+            problems.append(f"brick {step.brick}: pressed up from below at layer {z}, under "
+                            f"the lowest layer the cell reaches ({place_up_min_layer})")
         supports = [step.support, *(o.support for o in step.press_options)]
         for support in supports:
             if support is None:

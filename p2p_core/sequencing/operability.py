@@ -104,7 +104,8 @@ def _dist(a: tuple[float, float], b: tuple[float, float]) -> float:
 def skills(rel: Relations, index: int, present: int) -> Skills:
     """Which skills have a free tool path for ``index`` in ``present``."""
     down = not (rel.over[index] | rel.beside_above[index]) & present
-    up = (rel.z[index] > 0 and not rel.near_under[index] & present
+    up = (rel.z[index] > 0 and rel.z[index] >= rel.place_up_min_layer
+          and not rel.near_under[index] & present
           and bool(rel.carries[index] & present))
     return Skills(down=down, up=up)
 

@@ -76,6 +76,9 @@ class Relations:
     # how far (studs, press centre to cell centre) a hold from the top must stay from a
     # press from the top: both tools come down, and their force sensors are wide; 0: any
     top_hold_min_studs: float = 0.0
+    # lowest layer a brick may be pressed up into place from below (the placing tool and
+    # its sensor come in under the brick, as a support arm does); 0 accepts any layer
+    place_up_min_layer: int = 0
 
     @property
     def all(self) -> int:
@@ -107,6 +110,7 @@ class ToolSide:
 def build_relations(
     design: BrickDesign, clearance: int = 1, support_min_layer: int = 0,
     tool_side: ToolSide = ToolSide(), top_hold_min_studs: float = 0.0,
+    place_up_min_layer: int = 0,
 ) -> Relations:
     bricks = design.bricks
     n = len(bricks)
@@ -159,6 +163,7 @@ def build_relations(
         clearance=clearance,
         support_min_layer=support_min_layer,
         top_hold_min_studs=top_hold_min_studs,
+        place_up_min_layer=place_up_min_layer,
         column_owners=tuple(column_owners),
         solid_below=tuple(solid_below),
         top_down=tuple(sorted(range(n), key=lambda k: -bricks[k].z)),

@@ -60,6 +60,7 @@ class SearchSettings:
     place_up_clearance_layers: int = 1
     support_from_below_min_layer: int = 0
     top_hold_min_distance_studs: float = 0.0
+    place_up_min_layer: int = 0
     # False: no step is proven by the column argument, every structure and press goes to
     # the force model whole (the benchmark's baseline).
     column_argument: bool = True
@@ -170,7 +171,7 @@ class DisassemblySearch:
         self.rel: Relations = build_relations(
             design, self.settings.place_up_clearance_layers,
             self.settings.support_from_below_min_layer, self.settings.tool_side,
-            self.settings.top_hold_min_distance_studs,
+            self.settings.top_hold_min_distance_studs, self.settings.place_up_min_layer,
         )
         self.evaluator = Evaluator(design, checker)
         self.static = StaticJudge(self.rel, self.evaluator, self.settings.column_argument)
@@ -620,6 +621,8 @@ class DisassemblySearch:
         rel = self.rel
         if rel.z[brick] == 0:
             return "the plate is below it"
+        if rel.z[brick] < rel.place_up_min_layer:
+            return f"no tool presses up under layer {rel.place_up_min_layer}"
         below = rel.near_under[brick] & rel.fixed
         if below:
             return f"fixed bricks {_names(below)} are right below it"

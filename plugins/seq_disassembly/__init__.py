@@ -64,6 +64,11 @@ class DisassemblyParams(BaseModel):
         default=0, ge=0, le=64,
         description="lowest layer a support arm may push up under (0: any); the GP4 cell's "
                     "tool and sensor need about 7 layers between the plate and the brick")
+    place_up_min_layer: int = Field(
+        default=0, ge=0, le=64,
+        description="lowest layer a brick may be pressed up into place from below (0: any); "
+                    "the placing tool and its sensor come in under the brick as a support "
+                    "arm does")
     top_hold_min_distance_studs: float = Field(
         default=0.0, ge=0.0, le=1000.0,
         description="how far a hold from the top stays from a press from the top, press "
@@ -88,21 +93,25 @@ class DisassemblySequencer:
             place_up_clearance_layers=p.place_up_clearance_layers,
             support_from_below_min_layer=p.support_from_below_min_layer,
             top_hold_min_distance_studs=p.top_hold_min_distance_studs,
+            place_up_min_layer=p.place_up_min_layer,
             give_up_after=p.give_up_after, small_press=p.small_press,
             tool_side=ToolSide(p.tool_side_studs, p.tool_side_layers),
             press_options=p.press_options,
         )
 
-    def with_time_budget(self, seconds: float) -> DisassemblySequencer:
-        """The same rules with a shorter search, for a quick check while a design is made:
-        the time budget capped at ``seconds``, and the give-up count cut in proportion."""
+    def quick_check(self, seconds: float, place_up_min_layer: int = 0) -> DisassemblySequencer:
+        """The same rules with a shorter search, for a generator's check while it makes a
+        design: the time budget capped at ``seconds``, the give-up count cut in proportion,
+        and presses from below kept at or above ``place_up_min_layer`` where that is stricter
+        (an order found so holds under these rules too)."""
         p = self.params
         budget = min(p.time_budget_s, seconds)
         give_up = p.give_up_after
         if give_up:
             give_up = max(4, round(give_up * budget / p.time_budget_s))
-        return DisassemblySequencer(p.model_copy(update={"time_budget_s": budget,
-                                                        "give_up_after": give_up}))
+        return DisassemblySequencer(p.model_copy(update={
+            "time_budget_s": budget, "give_up_after": give_up,
+            "place_up_min_layer": max(p.place_up_min_layer, place_up_min_layer)}))
 
     def sequence(
         self, design: BrickDesign, stability: StabilityChecker, seed: int,
@@ -122,8 +131,8 @@ class DisassemblySequencer:
         cell's support rules; None when any fails."""
         p = self.params
         started = time.perf_counter()
-        if cell_rule_problems(given, p.support_from_below_min_layer,
-                              p.top_hold_min_distance_studs):
+        if cell_rule_problems(design, given, p.support_from_below_min_layer,
+                              p.top_hold_min_distance_studs, p.place_up_min_layer):
             return None
         try:
             report = replay_sequence(design, given, stability, press_mass_kg=p.press_mass_kg,

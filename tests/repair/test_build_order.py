@@ -77,16 +77,17 @@ def test_the_cell_rules_name_supports_the_arms_cannot_give() -> None:
         _step(Support(kind="top", x=2, y=0, z=3)),))
     far_hold = AssemblySequence(found=True, order=(0,), steps=(
         _step(Support(kind="top", x=17, y=0, z=3)),))
-    assert "layer 3" in cell_rule_problems(low_push, 7, 16)[0]
-    assert "closer than the tools allow" in cell_rule_problems(near_hold, 7, 16)[0]
-    assert cell_rule_problems(far_hold, 7, 16) == []
-    assert cell_rule_problems(low_push, 0, 0) == []
+    assert "layer 3" in cell_rule_problems(TOWER, low_push, 7, 16)[0]
+    assert "closer than the tools allow" in cell_rule_problems(TOWER, near_hold, 7, 16)[0]
+    assert cell_rule_problems(TOWER, far_hold, 7, 16) == []
+    assert cell_rule_problems(TOWER, low_push, 0, 0) == []
 
 
 def test_the_quick_check_keeps_the_rules_and_shortens_the_search() -> None:
-    quick = DisassemblySequencer(CELL).with_time_budget(5)
+    quick = DisassemblySequencer(CELL).quick_check(5, place_up_min_layer=7)
     assert quick.params.time_budget_s == 5
     assert quick.params.give_up_after == 10
+    assert quick.params.place_up_min_layer == 7
     assert quick.params.support_from_below_min_layer == 7
     assert quick.params.top_hold_min_distance_studs == 16
 
