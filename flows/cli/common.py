@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
+from typing import Any
 
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig, load_config
+from p2p_core.config import P2PConfig, PluginChoice, load_config
 from p2p_core.formats import LoadedDesign, load_design
 
 
@@ -40,3 +41,14 @@ def read_design(args: argparse.Namespace, config: P2PConfig | None = None) -> Lo
 
 def design_of(args: argparse.Namespace) -> BrickDesign:
     return read_design(args).design
+
+
+def with_stage_defaults(config: P2PConfig, defaults: dict[str, str],
+                        seed: int | None) -> P2PConfig:
+    """``config`` with each stage it leaves null filled from ``defaults`` (stage -> plugin
+    name), for a command that asks for those stages explicitly; and ``--seed`` applied."""
+    update: dict[str, Any] = {stage: PluginChoice(name=name)
+                              for stage, name in defaults.items() if getattr(config, stage) is None}
+    if seed is not None:
+        update["run"] = config.run.model_copy(update={"seed": seed})
+    return config.model_copy(update=update)

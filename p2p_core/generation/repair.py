@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 import numpy as np
+import numpy.typing as npt
 
 from p2p_core.bricks import Brick, BrickDesign, Inventory
 from p2p_core.generation.tiling import (
@@ -85,6 +86,14 @@ def retile_region(bricks: list[Brick], region: set[int], inventory: Inventory,
     return list(state.bricks), len(removed)
 
 
+def owner_grid(bricks: list[Brick], shape: tuple[int, int, int]) -> npt.NDArray[np.int64]:
+    """Index of the brick in each cell, -1 where empty."""
+    owner = np.full(shape, -1, dtype=np.int64)
+    for index, b in enumerate(bricks):
+        owner[b.x:b.x + b.h, b.y:b.y + b.w, b.z] = index
+    return owner
+
+
 def _column_below(owner: np.ndarray, grounded: np.ndarray, i: int, j: int,
                   z: int) -> list[tuple[int, int, int]] | None:
     """Empty cells under (i, j, z) down to a grounded brick or the baseplate; None when the
@@ -118,9 +127,7 @@ def add_support(bricks: list[Brick], failing: Iterable[int],
     for component in geometry.components():
         if geometry.grounded[component].any():
             grounded[component] = True
-    owner = np.full(shape, -1, dtype=np.int64)
-    for index, b in enumerate(bricks):
-        owner[b.x:b.x + b.h, b.y:b.y + b.w, b.z] = index
+    owner = owner_grid(bricks, shape)
     for index in sorted(failing, key=lambda i: (bricks[i].z, i)):
         column = _pillar(owner, grounded, bricks[index])
         if column:
@@ -179,8 +186,6 @@ def support_length(bricks: list[Brick], component: list[int],
     for group in geometry.components():
         if geometry.grounded[group].any():
             grounded[group] = True
-    owner = np.full(shape, -1, dtype=np.int64)
-    for index, b in enumerate(bricks):
-        owner[b.x:b.x + b.h, b.y:b.y + b.w, b.z] = index
+    owner = owner_grid(bricks, shape)
     lengths = [len(column) for i in component if (column := _pillar(owner, grounded, bricks[i]))]
     return min(lengths) if lengths else None

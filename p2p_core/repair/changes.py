@@ -13,8 +13,7 @@ def _box(b: Brick) -> tuple[int, int, int, int, int]:
 
 
 def _cells(bricks: list[Brick] | tuple[Brick, ...]) -> set[tuple[int, int, int]]:
-    return {(i, j, b.z) for b in bricks for i in range(b.x, b.x + b.h)
-            for j in range(b.y, b.y + b.w)}
+    return {cell for b in bricks for cell in b.cells()}
 
 
 @dataclass(frozen=True)

@@ -12,16 +12,9 @@ import numpy as np
 import numpy.typing as npt
 
 from p2p_core.bricks import Brick
+from p2p_core.generation.repair import owner_grid
 
 Cell = tuple[int, int, int]
-
-
-def owner_grid(bricks: list[Brick], shape: tuple[int, int, int]) -> npt.NDArray[np.int64]:
-    """Index of the brick in each cell, -1 where empty."""
-    owner = np.full(shape, -1, dtype=np.int64)
-    for index, b in enumerate(bricks):
-        owner[b.x:b.x + b.h, b.y:b.y + b.w, b.z] = index
-    return owner
 
 
 def press_footprints(brick: Brick) -> list[tuple[tuple[int, int], ...]]:

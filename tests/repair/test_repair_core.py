@@ -6,8 +6,9 @@ import pytest
 from hypothesis import given, settings
 
 from p2p_core.bricks import DEFAULT_INVENTORY, Brick, BrickDesign
+from p2p_core.generation.repair import owner_grid
 from p2p_core.repair import RepairSettings, change_between, prop_cells, props_for, repair_design
-from p2p_core.repair.props import owner_grid, press_footprints
+from p2p_core.repair.props import press_footprints
 from p2p_core.repair.search import shape_of
 from p2p_core.sequencing import SearchSettings, ToolSide, replay_sequence, sequence_design
 from p2p_plugins.stability_lp import PiqpStability

@@ -17,10 +17,16 @@ from typing import Any
 from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence, MotionPlan, TaskPlan, TemporalPlanGraph
 from p2p_core.artifacts.run import RunSummary
-from p2p_core.config import P2PConfig, PluginChoice
+from p2p_core.config import P2PConfig
 from p2p_core.errors import PluginNotFoundError
 from p2p_core.runs import RunFolder, new_run_dir
-from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
+from p2p_flows.cli.common import (
+    add_config_arguments,
+    add_design_argument,
+    read_config,
+    read_design,
+    with_stage_defaults,
+)
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
@@ -48,11 +54,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def planning_config(config: P2PConfig, seed: int | None) -> P2PConfig:
     """Fill the null stages of the config with the defaults, and apply --seed."""
-    update: dict[str, Any] = {stage: PluginChoice(name=name)
-                              for stage, name in DEFAULTS.items() if getattr(config, stage) is None}
-    if seed is not None:
-        update["run"] = config.run.model_copy(update={"seed": seed})
-    return config.model_copy(update=update)
+    return with_stage_defaults(config, DEFAULTS, seed)
 
 
 def check_installed(config: P2PConfig) -> None:

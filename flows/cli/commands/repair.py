@@ -16,11 +16,17 @@ from typing import Any
 
 from p2p_core.artifacts import RepairReport
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig, PluginChoice
+from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
 from p2p_core.formats import save_design
 from p2p_flows.cli.commands.sequence import ldraw_steps
-from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
+from p2p_flows.cli.common import (
+    add_config_arguments,
+    add_design_argument,
+    read_config,
+    read_design,
+    with_stage_defaults,
+)
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
@@ -46,11 +52,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def repair_config(config: P2PConfig, seed: int | None) -> P2PConfig:
     """Fill the null stages repair needs with the defaults, and apply --seed."""
-    update: dict[str, Any] = {stage: PluginChoice(name=name)
-                              for stage, name in DEFAULTS.items() if getattr(config, stage) is None}
-    if seed is not None:
-        update["run"] = config.run.model_copy(update={"seed": seed})
-    return config.model_copy(update=update)
+    return with_stage_defaults(config, DEFAULTS, seed)
 
 
 def check_out(file: Path, out: Path) -> None:
@@ -125,7 +127,7 @@ def human(report: RepairReport, file: str, out: str, written: Path | None) -> st
         lines = [f"{file}: buildable: false; nothing written to {out}", report.reason]
         bricks = report.design.bricks
         for u in report.unplaceable:
-            # the sequencer's indices; props the last round added lie past the original's
+            # indices into the original: an unbuildable report gives back the original
             brick = f" {bricks[u.brick].to_text()}" if u.brick < len(bricks) else ""
             lines.append(f"  brick {u.brick}{brick}: {u.reason}")
         return "\n".join(lines)
