@@ -102,6 +102,7 @@ def _yes(flag: bool) -> str:
 
 def design_table(limit: int | None, tmp: Path) -> None:
     from p2p_core.config import load_config
+    from p2p_core.errors import P2PError
     from p2p_core.formats import load_design
     from p2p_flows.design_flow import run_design
     from p2p_flows.environment import prefect_defaults
@@ -110,9 +111,18 @@ def design_table(limit: int | None, tmp: Path) -> None:
     prefect_defaults(results_dir=tmp / "cache")
     os.environ["PREFECT_RESULTS_PERSIST_BY_DEFAULT"] = "false"
     checker = PiqpStability()
-    paths = [p for p in sorted(STRUCTURES.glob("*.json"))
-             if checker.check(load_design(p).design).stable][:limit]
-    print(f"\n## designs: the {len(paths)} stable structures of {STRUCTURES}")
+    paths, invalid = [], []
+    for path in sorted(STRUCTURES.glob("*.json")):
+        try:
+            design = load_design(path).design
+        except P2PError:  # an invalid structure (overlapping bricks) is no design to plan
+            invalid.append(path.stem)
+            continue
+        if checker.check(design).stable:
+            paths.append(path)
+    paths = paths[:limit]
+    print(f"\n## designs: the {len(paths)} stable structures of {STRUCTURES}"
+          + (f" (invalid, left out: {', '.join(invalid)})" if invalid else ""))
     print(f"{'design':<36}{'base':>6}{'new':>5}{'repaired':>10}{'changed':>9}{'new s':>8}"
           "  why not (new)")
     configs = {"base": load_config(None, overrides=["repairer=null"]), "new": load_config(None)}
@@ -153,6 +163,7 @@ def main() -> None:
     parser.add_argument("--skip-designs", action="store_true")
     args = parser.parse_args()
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("PREFECT_LOGGING_LEVEL", "WARNING")  # the table, not task logs
     prompts = [*CATEGORY_PROMPTS, *OPEN_PROMPTS][:args.prompts]
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["PREFECT_HOME"] = str(Path(tmp) / "home")
