@@ -27,6 +27,8 @@ GOOD = [n for n in all_structure_names() if "OVERLAP" not in n]
 
 
 def test_the_readme_lists_every_structure():
+    if not (STRUCTURES / "README.md").is_file():  # as every other shared-structure test does
+        pytest.skip(f"shared structures not found at {STRUCTURES} (set P2P_STRUCTURES)")
     assert set(readme_rows()) == set(all_structure_names())
 
 
