@@ -149,6 +149,8 @@ class BrickDecoder:
         self.proposed = 0
         self.trace: list[Attempt] | None = [] if keep_trace else None
         self._validator = BrickValidator(inventory, world)
+        # position -> bricks not to place there again (the cell could not place them)
+        self._forbidden: dict[int, set[Brick]] = {}
 
     @property
     def bricks(self) -> tuple[Brick, ...]:
@@ -172,7 +174,23 @@ class BrickDecoder:
         if keep < len(self.placed):
             self.session.truncate(self.placed[keep].start)
             del self.placed[keep:]
+            self._forbidden = {i: b for i, b in self._forbidden.items() if i <= keep}
             self._validator = BrickValidator(self.inventory, self.world, self.bricks)
+
+    def forbid(self, index: int) -> None:
+        """Never place again, at position ``index``, the brick that is there now."""
+        self._forbidden.setdefault(index, set()).add(self.placed[index].brick)
+
+    def _reason(self, text: str, values: tuple[int, int, int, int, int], index: int,
+                seen: set[str]) -> str | None:
+        if text in seen:
+            return "already_rejected"
+        reason: str | None = self._validator.reason(values)
+        if reason is None and index in self._forbidden:
+            h, w, x, y, z = values
+            if Brick(h=h, w=w, x=x, y=y, z=z) in self._forbidden[index]:
+                return "unbuildable"
+        return reason
 
     def _next_brick(self) -> PassEnd | None:
         settings = self.settings
@@ -190,7 +208,7 @@ class BrickDecoder:
                 return PassEnd("eos", eos_logprob=line.logprob)
             self.proposed += 1
             values = BrickGrammar.parse(line.text)
-            reason = "already_rejected" if line.text in seen else self._validator.reason(values)
+            reason = self._reason(line.text, values, index, seen)
             if self.trace is not None:
                 self.trace.append(Attempt(index, line.text, reason, temperature))
             if reason is None:

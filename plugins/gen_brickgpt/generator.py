@@ -12,12 +12,20 @@ from __future__ import annotations
 import random
 import threading
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from p2p_core.artifacts import Candidate, StabilityReport
+from p2p_core.artifacts import AssemblySequence, Candidate, StabilityReport
 from p2p_core.bricks import Brick, BrickDesign, Inventory, WorldSize
 from p2p_core.errors import InputError, StageError
-from p2p_core.protocols import GenerationConstraints
+from p2p_core.protocols import GenerationConstraints, Sequencer
+from p2p_core.repair.buildability import (
+    checking_sequencer,
+    find_order,
+    order_or_repair,
+    with_build_order,
+)
 from p2p_core.validation import design_problems
 from p2p_plugins.gen_brickgpt.decoding import BrickDecoder, DecodingSettings, PassEnd
 from p2p_plugins.gen_brickgpt.grammar import BrickGrammar
@@ -44,6 +52,20 @@ class _Vocabulary:
             raise InputError(f"the tokenizer of {loaded.description} has no EOS token")
         config = getattr(loaded.model, "config", None)
         self.max_length: int | None = getattr(config, "max_position_embeddings", None)
+
+
+@dataclass
+class _Head:
+    """One head's decoding and what its checks found so far."""
+
+    decoder: BrickDecoder
+    check: Callable[[tuple[Brick, ...]], StabilityReport]
+    end: PassEnd
+    report: StabilityReport
+    regenerations: int = 0
+    cuts: list[Cut] = field(default_factory=list)
+    resampled: list[Cut] = field(default_factory=list)
+    order: AssemblySequence | None = None
 
 
 class BrickGPTGenerator:
@@ -73,22 +95,76 @@ class BrickGPTGenerator:
             return constraints.stability.check(BrickDesign(bricks=bricks, world=world))
 
         end = decoder.run()
-        report = check(decoder.bricks)
-        cuts: list[Cut] = []
-        regenerations = 0
-        while _should_regenerate(report, end, regenerations, self.params, decoder):
-            regenerations += 1
+        head = _Head(decoder, check, end, check(decoder.bricks))
+        self._until_stable(head)
+        sequencer = checking_sequencer(self.params, constraints)
+        if sequencer is not None:
+            self._resample_unbuildable(head, sequencer, constraints, seed,
+                                       started + self.params.buildability_budget_s)
+        candidate = self._candidate(prompt, seed, loaded, head, world,
+                                    time.perf_counter() - started)
+        if sequencer is None or not head.report.stable or not decoder.placed:
+            return candidate
+        repair = order_or_repair(candidate.design, self.params, constraints, seed,
+                                 started + self.params.buildability_budget_s,
+                                 f"{self.name}-buildability", known=head.order)
+        assert repair is not None  # a sequencer is configured and the design has bricks
+        candidate = with_build_order(candidate, repair, resampled=len(head.resampled))
+        return candidate.model_copy(update={"wall_time_s": time.perf_counter() - started})
+
+    def _until_stable(self, head: _Head) -> None:
+        """The published rollback: cut before the first failing brick and regenerate, until
+        the design stands or ``max_regenerations`` is spent (counted over the whole head)."""
+        decoder = head.decoder
+        while _should_regenerate(head.report, head.end, head.regenerations, self.params,
+                                 decoder):
+            head.regenerations += 1
             kept, new_cuts, _ = cut_to_stable_prefix(
-                decoder.bricks, report, check, regeneration=regenerations
+                decoder.bricks, head.report, head.check, regeneration=head.regenerations
             )
-            cuts.extend(new_cuts)
+            head.cuts.extend(new_cuts)
             decoder.cut(kept)
-            end = decoder.run()
-            report = check(decoder.bricks)
-        return self._candidate(
-            prompt, seed, loaded, decoder, end, report, cuts, regenerations, world,
-            time.perf_counter() - started,
-        )
+            head.end = decoder.run()
+            head.report = head.check(decoder.bricks)
+
+    def _resample_unbuildable(self, head: _Head, sequencer: Sequencer,
+                              constraints: GenerationConstraints, seed: int,
+                              deadline: float) -> None:
+        """Reject the first brick the cell cannot place and let the model resample from
+        there (then make it stand again), as the published method does for collisions."""
+        decoder = head.decoder
+        while head.report.stable and decoder.placed:
+            design = BrickDesign(bricks=decoder.bricks, world=decoder.world)
+            head.order = find_order(sequencer, design, constraints, seed)
+            cut = self._buildability_cut(head.order, decoder, head.resampled, deadline)
+            if cut is None:
+                return
+            head.resampled.append(cut)
+            head.order = None
+            decoder.forbid(cut.failing_brick)
+            decoder.cut(cut.kept)
+            head.end = decoder.run()
+            head.report = head.check(decoder.bricks)
+            self._until_stable(head)
+
+    def _buildability_cut(self, order: AssemblySequence, decoder: BrickDecoder,
+                          done: list[Cut], deadline: float) -> Cut | None:
+        """Where to cut a stable design the cell finds no order for: before the first brick
+        (in generation order) it cannot place, while resamples and time are left and the
+        cut keeps at least ``1 - buildability_max_share`` of the bricks; else None (the
+        rest is left to re-tiling)."""
+        p = self.params
+        if order.found or not order.unplaceable or len(done) >= p.buildability_resamples:
+            return None
+        if time.perf_counter() > deadline:
+            return None
+        first = min(order.unplaceable, key=lambda u: u.brick)
+        n = len(decoder.placed)
+        if first.brick >= n or n - first.brick > p.buildability_max_share * n:
+            return None
+        return Cut(regeneration=len(done) + 1, failing_brick=first.brick,
+                   brick=decoder.placed[first.brick].brick.to_text(), reason=first.reason[:200],
+                   kept=first.brick, removed=n - first.brick)
 
     # -- pieces ------------------------------------------------------------------------------
 
@@ -151,25 +227,18 @@ class BrickGPTGenerator:
             random.Random(seed),
         )
 
-    def _candidate(
-        self,
-        prompt: str,
-        seed: int,
-        loaded: LoadedModel,
-        decoder: BrickDecoder,
-        end: PassEnd,
-        report: StabilityReport,
-        cuts: list[Cut],
-        regenerations: int,
-        world: WorldSize,
-        wall_time_s: float,
-    ) -> Candidate:
+    def _candidate(self, prompt: str, seed: int, loaded: LoadedModel, head: _Head,
+                   world: WorldSize, wall_time_s: float) -> Candidate:
+        decoder, end, report, cuts = head.decoder, head.end, head.report, head.cuts
+        regenerations, resampled = head.regenerations, head.resampled
         stop_reason, warnings = _outcome(end, report, regenerations, self.params)
         design = BrickDesign(
             bricks=decoder.bricks,
             world=world,
             source=f"generated by brickgpt with {loaded.description}",
-            meta={"generator": self.name, "rollbacks": [c.to_dict() for c in cuts]},
+            meta={"generator": self.name, "rollbacks": [c.to_dict() for c in cuts],
+                  **({"buildability_cuts": [c.to_dict() for c in resampled]}
+                     if resampled else {})},
         )
         problems = design_problems(design, decoder.inventory, world)
         if problems:  # the validator lets no invalid brick through; this is a bug

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
 
 from p2p_core.learning.prompt_format import check_template
+from p2p_core.repair.buildability import BuildabilityParams
 from p2p_plugins.gen_brickgpt.prompt import (
     PLAIN_TEMPLATE,
     PUBLISHED_INSTRUCTION,
@@ -16,10 +17,8 @@ from p2p_plugins.gen_brickgpt.prompt import (
 PUBLISHED_MODEL = "AvaLovelace/BrickGPT"
 
 
-class BrickGPTParams(BaseModel):
+class BrickGPTParams(BuildabilityParams):
     """``generator.params`` of ``generator: {name: brickgpt}``; see docs/brickgpt.md."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
 
     # -- the model -------------------------------------------------------------------------
     model: str = Field(
@@ -67,6 +66,11 @@ class BrickGPTParams(BaseModel):
     max_regenerations: int = Field(
         default=100, ge=0, description="stability rollbacks followed by regeneration; 0: none"
     )
+
+    buildability_resamples: int = Field(
+        default=8, ge=0, description="with ``buildable``: times the design is cut before the "
+        "first brick the cell cannot place, that brick forbidden there and the rest "
+        "resampled by the model, before the remaining bricks are re-tiled")
 
     @field_validator("instruction")
     @classmethod

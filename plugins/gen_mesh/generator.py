@@ -15,22 +15,28 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from p2p_core.artifacts import Candidate
 from p2p_core.errors import InputError, StageError
-from p2p_core.generation.build import RepairBudget, build_design
+from p2p_core.generation.build import BuildResult, RepairBudget, build_design
 from p2p_core.generation.voxels import voxel_iou
 from p2p_core.protocols import GenerationConstraints
+from p2p_core.repair.buildability import (
+    LayoutBuildabilityParams,
+    first_buildable_layout,
+    legs_under_low_spans,
+    with_build_order,
+    with_legs_noted,
+)
 from p2p_core.validation import design_problems
 from p2p_plugins.gen_mesh.voxelize import fine_iou, voxelize
 
 
-class MeshParams(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+class MeshParams(LayoutBuildabilityParams):
 
     mesh_path: str | None = Field(default=None, description="mesh file; else the prompt")
     fill: Literal["solid", "hollow"] = "solid"
@@ -65,13 +71,20 @@ class MeshGenerator:
         if not voxels.grid.any():
             raise InputError(f"{path}: the mesh gives no voxels in the world")
         p = self.params
-        result = build_design(
-            voxels.grid, constraints, np.random.default_rng(seed), color=p.color,
-            budget=RepairBudget(p.connect_rounds, p.stability_checks, p.layouts),
-            source=f"p2p mesh generator: {path.name}",
-            meta={"mesh": str(path), "fill": p.fill, "seed": seed},
-        )
-        problems = design_problems(result.design, constraints.inventory, constraints.world)
+        grid, legs = legs_under_low_spans(voxels.grid, p, constraints)
+
+        def build(layout_seed: np.random.SeedSequence, meta: dict[str, Any]) -> BuildResult:
+            return build_design(
+                grid, constraints, np.random.default_rng(layout_seed), color=p.color,
+                budget=RepairBudget(p.connect_rounds, p.stability_checks, p.layouts),
+                source=f"p2p mesh generator: {path.name}", meta=meta)
+
+        result, repair = first_buildable_layout(
+            build, np.random.SeedSequence(seed), p.buildability_layouts, p, constraints, seed,
+            started + p.buildability_budget_s, f"{self.name}-buildability",
+            {"mesh": str(path), "fill": p.fill, "seed": seed})
+        design = repair.design if repair is not None and repair.buildable else result.design
+        problems = design_problems(design, constraints.inventory, constraints.world)
         if problems:
             raise StageError(problems[0], stage="generator", plugin=self.name, item=str(path))
         log = result.log
@@ -82,7 +95,7 @@ class MeshGenerator:
                             f"{log.trimmed_voxels} voxels of the mesh's shape")
         if not result.stable:
             warnings.append(f"still unstable after {log.repairs} repairs")
-        return Candidate(
+        candidate = Candidate(
             prompt=prompt, design=result.design, generator=self.name,
             generator_params=p.model_dump(), seed=seed,
             bricks_proposed=log.bricks_proposed, rejected=dict(log.rejected),
@@ -96,3 +109,5 @@ class MeshGenerator:
                      "faces": float(voxels.faces), "added_voxels": float(log.added_voxels),
                      "trimmed_voxels": float(log.trimmed_voxels)},
         )
+        candidate = with_legs_noted(candidate, legs)
+        return with_build_order(candidate, repair) if repair is not None else candidate

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from p2p_core.artifacts import StabilityReport
 from p2p_core.artifacts.stability import BrickFailure, StabilityRequest
 from p2p_core.bricks import DEFAULT_INVENTORY, BrickDesign, Inventory, WorldSize
-from p2p_core.protocols import StabilityChecker
+from p2p_core.protocols import Sequencer, StabilityChecker
 
 
 class AlwaysStable:
@@ -55,3 +55,4 @@ class Constraints:
     inventory: Inventory = DEFAULT_INVENTORY
     world: WorldSize = field(default_factory=WorldSize)
     stability: StabilityChecker = field(default_factory=AlwaysStable)
+    sequencer: Sequencer | None = None

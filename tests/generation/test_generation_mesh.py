@@ -83,3 +83,21 @@ def test_missing_or_unknown_files_are_input_errors(tmp_path, piqp, bad):
     (tmp_path / "notes.txt").write_text("hello")
     with pytest.raises(InputError):
         MeshGenerator().generate(str(tmp_path / bad), 0, Constraints(stability=piqp))
+
+
+def test_with_a_sequencer_the_chair_comes_with_an_order_that_replays(tmp_path, piqp):
+    from p2p_core.sequencing import replay_sequence
+    from p2p_plugins.seq_disassembly import DisassemblyParams, DisassemblySequencer
+
+    path = tmp_path / "chair.ply"
+    _chair().export(path)
+    cell = DisassemblySequencer(DisassemblyParams(
+        time_budget_s=20, small_press=True, support_from_below_min_layer=7,
+        top_hold_min_distance_studs=16))
+    generator = registry.create("generator", "mesh", {"size": 10})
+    candidate = generator.generate(str(path), 0, Constraints(stability=piqp, sequencer=cell))
+    order = candidate.build_order
+    assert order is not None and order.found, order.reason if order else None
+    assert sorted(order.order) == candidate.design.movable_indices
+    assert replay_sequence(candidate.design, order, piqp, tool_side_studs=3).ok
+    assert "buildability_edits" in candidate.metrics
