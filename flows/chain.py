@@ -90,6 +90,8 @@ def _repair(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str)
                  f"({result.times_s['repair']:.1f}s)")
         return f"{result.reason}; repair: {report.reason}"
     folder.design(f"{prefix}repaired", report.design, f"{prefix}repaired")
+    folder.artifact(f"{prefix}sequence-original", result.artifacts["sequence"],
+                    f"{prefix}sequence-original.json")  # why the design as given failed
     result.design = report.design
     result.artifacts["sequence"] = report.sequence
     folder.artifact(f"{prefix}sequence", report.sequence, f"{prefix}sequence.json")

@@ -26,6 +26,7 @@ from p2p_core.repair.buildability import (
     order_or_repair,
     with_build_order,
 )
+from p2p_core.repair.search import targets_of
 from p2p_core.validation import design_problems
 from p2p_plugins.gen_brickgpt.decoding import BrickDecoder, DecodingSettings, PassEnd
 from p2p_plugins.gen_brickgpt.grammar import BrickGrammar
@@ -150,21 +151,25 @@ class BrickGPTGenerator:
     def _buildability_cut(self, order: AssemblySequence, decoder: BrickDecoder,
                           done: list[Cut], deadline: float) -> Cut | None:
         """Where to cut a stable design the cell finds no order for: before the first brick
-        (in generation order) it cannot place, while resamples and time are left and the
-        cut keeps at least ``1 - buildability_max_share`` of the bricks; else None (the
-        rest is left to re-tiling)."""
+        (in generation order) whose press fails or whose removal breaks the structure, while
+        resamples and time are left and the cut keeps at least ``1 - buildability_max_share``
+        of the bricks; else None (the rest is left to re-tiling)."""
         p = self.params
         if order.found or not order.unplaceable or len(done) >= p.buildability_resamples:
             return None
         if time.perf_counter() > deadline:
             return None
-        first = min(order.unplaceable, key=lambda u: u.brick)
-        n = len(decoder.placed)
-        if first.brick >= n or n - first.brick > p.buildability_max_share * n:
+        targets = targets_of(order)  # bricks the trouble is at (a time-out names none)
+        if not targets:
             return None
-        return Cut(regeneration=len(done) + 1, failing_brick=first.brick,
-                   brick=decoder.placed[first.brick].brick.to_text(), reason=first.reason[:200],
-                   kept=first.brick, removed=n - first.brick)
+        first = min(targets)
+        n = len(decoder.placed)
+        if first >= n or n - first > p.buildability_max_share * n:
+            return None
+        reason = next(u.reason for u in order.unplaceable if u.brick == first)
+        return Cut(regeneration=len(done) + 1, failing_brick=first,
+                   brick=decoder.placed[first].brick.to_text(), reason=reason[:200],
+                   kept=first, removed=n - first)
 
     # -- pieces ------------------------------------------------------------------------------
 

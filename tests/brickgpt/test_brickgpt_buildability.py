@@ -23,8 +23,10 @@ class NamesOneBrick:
 
     name = "names-one-brick"
 
-    def __init__(self, *, first: bool = False) -> None:
+    def __init__(self, *, first: bool = False,
+                 reason: str = "pressing it in breaks the structure") -> None:
         self.first = first
+        self.reason = reason
         self.named: Brick | None = None
         self.calls = 0
 
@@ -35,9 +37,9 @@ class NamesOneBrick:
             self.named = design.bricks[0 if self.first else len(design.bricks) - 2]
         if self.named in design.bricks:
             index = design.bricks.index(self.named)
+            stuck = UnplaceableBrick(brick=index, reason=self.reason)
             return AssemblySequence(found=False, sequencer=self.name, reason="no order",
-                                    unplaceable=(UnplaceableBrick(brick=index,
-                                                                  reason="no room for a tool"),))
+                                    unplaceable=(stuck,))
         return AssemblySequence(found=True, order=tuple(range(len(design.bricks))),
                                 sequencer=self.name)
 
@@ -82,3 +84,10 @@ def test_no_resamples_goes_straight_to_retiling(tiny_model_dir: Path) -> None:
     candidate = _generate(tiny_model_dir, sequencer, buildability_resamples=0)
     assert "buildability_cuts" not in candidate.design.meta
     assert candidate.build_order is not None
+
+
+def test_a_time_out_names_no_brick_to_resample(tiny_model_dir: Path) -> None:
+    sequencer = NamesOneBrick(reason="not tried before the time budget ran out")
+    candidate = _generate(tiny_model_dir, sequencer, buildability_rounds=1)
+    assert "buildability_cuts" not in candidate.design.meta
+    assert candidate.build_order is not None and not candidate.build_order.found

@@ -25,6 +25,8 @@ def test_the_chain_takes_the_repaired_design_on(prefect_api_url, tmp_path: Path)
     original = load_design(faucet).design
     assert load_design(tmp_path / "best.json").design.bricks == original.bricks
     assert load_design(tmp_path / "repaired.json").design.bricks == report.design.bricks
+    given = AssemblySequence.load(tmp_path / "sequence-original.json")
+    assert not given.found and given.unplaceable  # why the design as given could not be built
 
 
 def test_with_no_repairer_the_design_stays_unbuildable(prefect_api_url, tmp_path: Path):
