@@ -11,6 +11,7 @@ run:
   world: {x: 20, y: 20, z: 20}
   max_prompt_chars: 2000
   task_runner: {kind: threads, max_workers: 4, dask_address: null}  # or processes, dask
+  head_processes: true  # procedural/mesh heads in one process per core (false: in the threads)
   max_candidates_tried: 8   # best-ranked candidates taken through the robot chain (all heads)
   reallocations: 4          # re-allocations without a choice motion planning failed on
 

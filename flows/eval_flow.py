@@ -103,15 +103,16 @@ class _PromptRun:
 
     def generate(self, heads: int) -> None:
         seed = self.stages.config.run.seed
-        futures = {k: tasks.generate.submit(self.stages, self.prompt, seed + k)
-                   for k in range(heads)}
-        for k, future in futures.items():
-            try:
-                self.candidates[k] = future.result()
-                self.folder.design(f"candidate{k}", self.candidates[k].design,
-                                   f"candidates/{k}")
-            except Exception as exc:  # one failing head never fails the others
-                self.errors[k] = f"head {k}: {exc.__class__.__name__}: {exc}"
+        with self.stages.head_workers(heads):
+            futures = {k: tasks.generate.submit(self.stages, self.prompt, seed + k)
+                       for k in range(heads)}
+            for k, future in futures.items():
+                try:
+                    self.candidates[k] = future.result()
+                    self.folder.design(f"candidate{k}", self.candidates[k].design,
+                                       f"candidates/{k}")
+                except Exception as exc:  # one failing head never fails the others
+                    self.errors[k] = f"head {k}: {exc.__class__.__name__}: {exc}"
 
     def chain(self, k: int) -> _Tried:
         if k not in self.tried:

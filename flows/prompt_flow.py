@@ -70,11 +70,12 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
     folder = RunFolder(run_dir)
     times: dict[str, float] = {}
     start = time.perf_counter()
-    futures = [
-        tasks.generate.submit(stages, prompt, config.run.seed + head)
-        for head in range(config.run.heads)
-    ]
-    candidates, head_errors = _gather_heads(futures)
+    with stages.head_workers(config.run.heads):
+        futures = [
+            tasks.generate.submit(stages, prompt, config.run.seed + head)
+            for head in range(config.run.heads)
+        ]
+        candidates, head_errors = _gather_heads(futures)
     times["generate"] = time.perf_counter() - start
     progress("generate", f"{len(candidates)} of {config.run.heads} heads gave a design "
              f"({times['generate']:.1f}s)")

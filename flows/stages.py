@@ -7,8 +7,10 @@ the same with and without Prefect. No algorithm lives here.
 from __future__ import annotations
 
 import inspect
+import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from p2p_core import registry
@@ -29,6 +31,7 @@ from p2p_core.config import P2PConfig
 from p2p_core.errors import ConfigError
 from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
+from p2p_flows.head_workers import HeadWorkers
 
 STAGE_ORDER = (
     "generator", "ranker", "stability", "sequencer", "repairer", "allocator",
@@ -43,6 +46,7 @@ class Stages:
         self.config = config
         self._plugins: dict[str, Any] = {}
         self._lock = threading.Lock()
+        self._head_workers: HeadWorkers | None = None
 
     def __getstate__(self) -> dict[str, Any]:
         # Sent to process or Dask workers: plugins are rebuilt there from the config.
@@ -79,7 +83,37 @@ class Stages:
 
     # -- one method per stage ---------------------------------------------------------------
 
+    @contextmanager
+    def head_workers(self, heads: int) -> Iterator[None]:
+        """While open, :meth:`generate` of a pure-Python generator runs in one of
+        ``min(heads, cores)`` worker processes (see :mod:`p2p_flows.head_workers`)."""
+        workers = min(heads, os.cpu_count() or 1) if self.config.run.head_processes else 1
+        if workers < 2 or self._head_workers is not None or not self._pure_python_generator():
+            yield
+            return
+        self._head_workers = HeadWorkers(self.config, workers)
+        try:
+            yield
+        finally:
+            pool, self._head_workers = self._head_workers, None
+            pool.close()
+
+    @property
+    def head_worker_count(self) -> int:
+        """Worker processes the heads go to now (0: they run where they are called)."""
+        return 0 if self._head_workers is None else self._head_workers.workers
+
+    def _pure_python_generator(self) -> bool:
+        choice = self.config.generator
+        if choice is None:
+            return False
+        cls = registry.load_class("generator", choice.name, allow=self.config.plugins.allow,
+                                  deny=self.config.plugins.deny)
+        return getattr(cls, "HEAD_EXECUTOR", "thread") == "process"
+
     def generate(self, prompt: str, seed: int) -> Candidate:
+        if self._head_workers is not None:
+            return self._head_workers.generate(prompt, seed)
         candidate: Candidate = self.plugin("generator").generate(prompt, seed, self.constraints())
         return candidate
 

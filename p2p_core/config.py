@@ -62,6 +62,10 @@ class RunSettings(_Strict):
     world: WorldSize = WorldSize()
     max_prompt_chars: int = Field(default=2000, ge=1)
     task_runner: TaskRunnerSettings = TaskRunnerSettings()
+    head_processes: bool = Field(
+        default=True, description="run the heads of a pure-Python generator (procedural, "
+        "mesh) in one worker process per core, not in the task runner's threads, where they "
+        "would share one core and their time budgets would buy a fraction of the work")
     max_candidates_tried: int = Field(
         default=8, ge=1, le=64,
         description="best-ranked candidates taken through the robot chain before giving up "

@@ -22,6 +22,19 @@ from __future__ import annotations
 class P2PError(Exception):
     """Base of every error p2p raises on purpose."""
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # Sent back from a worker process: the same class, message and attributes (the
+        # default would call __init__ again with the finished message).
+        return (_rebuild, (type(self), self.args, dict(self.__dict__)))
+
+
+def _rebuild(cls: type[P2PError], args: tuple[object, ...],
+             state: dict[str, object]) -> P2PError:
+    error = cls.__new__(cls)
+    Exception.__init__(error, *args)
+    error.__dict__.update(state)
+    return error
+
 
 class InputError(P2PError):
     """Bad input from the user: the command line exits with code 2."""

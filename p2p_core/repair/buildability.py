@@ -35,7 +35,7 @@ class BuildabilityParams(BaseModel):
                             "bricks it cannot place (the candidate carries the order)")
     buildability_rounds: int = Field(default=6, ge=1, le=32,
                                      description="edit rounds for buildability at most")
-    buildability_budget_s: float = Field(default=20.0, gt=0,
+    buildability_budget_s: float = Field(default=10.0, gt=0,
                                          description="no new edit round or layout after "
                                                      "this, from the head's start")
     buildability_search_s: float = Field(

@@ -1,8 +1,11 @@
 """An independent check of an assembly sequence, step by step, as a robot would live it.
 
 Shares no code with the search: it rebuilds each prefix from cells and asks the stability
-checker directly (one ``check`` per question, no batch, no shortcut), so a bug in the
-search's shortcuts shows up here. For every step it checks:
+checker directly (one ``check`` per question, no shortcut), so a bug in the search's
+shortcuts shows up here. With ``batch=True`` the same questions, every one of them, go to
+the checker's batch method instead (``check_many``: one model of the design for a chunk of
+questions, as the search asks them), which is how the sequencer replays an order the
+generator found. For every step it checks:
 
 - the order places every movable brick exactly once and no fixed brick;
 - the skill's tool volume is free: nothing above the brick's footprint for place-down; for
@@ -24,11 +27,30 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep, Support
-from p2p_core.artifacts.stability import StabilityRequest, SupportPillar, VirtualLoad
+from p2p_core.artifacts.stability import (
+    StabilityReport,
+    StabilityRequest,
+    StabilityVariant,
+    SupportPillar,
+    VirtualLoad,
+)
 from p2p_core.bricks import Brick, BrickDesign
+from p2p_core.physics.batch import check_many
 from p2p_core.protocols import StabilityChecker
 
 Cell = tuple[int, int, int]
+BATCH = 32  # questions per check_many call with batch=True
+
+
+@dataclass(frozen=True)
+class _Question:
+    """Does this structure stand (``request``: the press, the support)? Asked at the end."""
+
+    step: int
+    brick: int
+    indices: tuple[int, ...]  # the bricks placed, ascending design indices
+    request: StabilityRequest
+    check: str
 
 
 @dataclass(frozen=True)
@@ -62,17 +84,20 @@ def replay_sequence(
     stability_every: int = 1,
     tool_side_studs: int = 0,
     tool_side_layers: int = 2,
+    batch: bool = False,
 ) -> ReplayReport:
-    """Every problem of ``sequence`` for ``design``.
+    """Every problem of ``sequence`` for ``design``, in step order.
 
     ``checker=None`` checks geometry only; ``stability_every=k`` asks the checker about every
     k-th step and the last one only (geometry is checked at every step), for designs whose
-    full replay would take minutes.
+    full replay would take minutes; ``batch``: through the checker's ``check_many``.
     """
     replay = _Replay(design, checker, press_mass_kg, place_up_clearance_layers, stability_every)
     replay.tool_side = (tool_side_studs, tool_side_layers)
     replay.run(sequence)
-    return ReplayReport(ok=not replay.problems, problems=tuple(replay.problems),
+    replay.answer(batch)
+    problems = sorted(replay.problems, key=lambda p: p.step)  # stable: geometry first
+    return ReplayReport(ok=not problems, problems=tuple(problems),
                         evaluations=replay.evaluations)
 
 
@@ -86,6 +111,7 @@ class _Replay:
         self.checker = checker
         self.mass = mass
         self.problems: list[ReplayProblem] = []
+        self.questions: list[_Question] = []
         self.evaluations = 0
         self.tool_side = (0, 2)
 
@@ -245,16 +271,38 @@ class _Replay:
 
     def _stands(self, number: int, me: int, placed: list[int], request: StabilityRequest,
                 check: str) -> None:
-        if self.checker is None:
+        if self.checker is not None:
+            self.questions.append(_Question(number, me, tuple(sorted(placed)), request, check))
+
+    def answer(self, batch: bool) -> None:
+        """Ask the checker every question the steps raised; a structure that falls is a
+        problem of its step."""
+        if self.checker is None or not self.questions:
             return
-        indices = sorted(placed)
+        reports = self._batched() if batch else [self._alone(q) for q in self.questions]
+        self.evaluations += len(reports)
+        for question, report in zip(self.questions, reports, strict=True):
+            if not report.stable:
+                self.fail(question.step, question.brick, question.check,
+                          f"fails ({report.status}; failing bricks {list(report.failing)}) "
+                          f"{report.message}")
+
+    def _alone(self, question: _Question) -> StabilityReport:
+        """One ``check`` of the structure itself; its failing bricks as design indices."""
+        assert self.checker is not None
+        indices = question.indices
         sub = self.design.with_bricks([self.design.bricks[k] for k in indices])
-        report = self.checker.check(sub, request)
-        self.evaluations += 1
-        if not report.stable:
-            failing = [indices[k] for k in report.failing if 0 <= k < len(indices)]
-            self.fail(number, me, check,
-                      f"fails ({report.status}; failing bricks {failing}) {report.message}")
+        report = self.checker.check(sub, question.request)
+        failing = tuple(indices[k] for k in report.failing if 0 <= k < len(indices))
+        return report.model_copy(update={"failing": failing})
+
+    def _batched(self) -> list[StabilityReport]:
+        assert self.checker is not None
+        variants = [StabilityVariant(bricks=q.indices, request=q.request)
+                    for q in self.questions]
+        return [report for start in range(0, len(variants), BATCH)
+                for report in check_many(self.checker, self.design,
+                                         variants[start:start + BATCH])]
 
 
 def _press_footprints(step: AssemblyStep) -> list[tuple[int, int, int, int]]:

@@ -138,7 +138,7 @@ class DisassemblySequencer:
             report = replay_sequence(design, given, stability, press_mass_kg=p.press_mass_kg,
                                      place_up_clearance_layers=p.place_up_clearance_layers,
                                      tool_side_studs=p.tool_side_studs,
-                                     tool_side_layers=p.tool_side_layers)
+                                     tool_side_layers=p.tool_side_layers, batch=True)
         except DesignError:  # an order for another design: a press lands inside a brick
             return None
         if not report.ok:

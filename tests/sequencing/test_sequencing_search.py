@@ -184,3 +184,18 @@ def test_a_brick_goes_in_before_its_neighbours_grow_taller_than_the_tool_reaches
     problems = replay_sequence(BESIDE_A_TOWER, file_order, None, tool_side_studs=3).problems
     assert [(p.brick, p.check) for p in problems] == [(4, "tool room")]
     assert replay_sequence(BESIDE_A_TOWER, file_order, None).ok  # a brick-wide tool: fine
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(stacked_designs(max_bricks=9))
+def test_the_batched_replay_finds_the_same_problems_as_one_check_each(d: BrickDesign) -> None:
+    sequence = sequence_design(d, FakeLeverStability(), seed=0,
+                               settings=SearchSettings(time_budget_s=20))
+    if not sequence.found:
+        return
+    backwards = sequence.model_copy(update={"order": sequence.order[::-1],
+                                            "steps": sequence.steps[::-1]})
+    for order in (sequence, backwards):
+        alone = replay_sequence(d, order, FakeLeverStability())
+        batched = replay_sequence(d, order, FakeLeverStability(), batch=True)
+        assert batched == alone

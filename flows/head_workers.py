@@ -1,0 +1,51 @@
+"""Worker processes for the heads of a pure-Python generator.
+
+The task runner runs the K head tasks in threads. A generator that is pure Python and numpy
+(``HEAD_EXECUTOR = "process"``: procedural, mesh) would then take turns at the GIL, so K
+heads share one core and each head's time budgets (its build-order check) get a fraction of
+the time they name. While :meth:`Stages.head_workers` is open, each head task hands its call
+to one of these processes instead; the tasks, their cache and their logs stay as they are.
+Each worker builds the run's plugins once, from the config (spawned, never forked: the
+parent runs threads).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from typing import TYPE_CHECKING
+
+from p2p_core.artifacts import Candidate
+from p2p_core.config import P2PConfig
+
+if TYPE_CHECKING:
+    from p2p_flows.stages import Stages
+
+# Lives only in a worker process: the stages it built in its initializer.
+_WORKER: dict[str, Stages] = {}
+
+
+def _init_worker(config: P2PConfig) -> None:
+    from p2p_flows.stages import Stages
+
+    _WORKER["stages"] = Stages(config)
+
+
+def _generate(prompt: str, seed: int) -> Candidate:
+    return _WORKER["stages"].generate(prompt, seed)
+
+
+class HeadWorkers:
+    """``workers`` processes that each run ``Stages(config).generate``."""
+
+    def __init__(self, config: P2PConfig, workers: int):
+        self.workers = workers
+        self._pool = ProcessPoolExecutor(
+            workers, mp_context=multiprocessing.get_context("spawn"),
+            initializer=_init_worker, initargs=(config,))
+
+    def generate(self, prompt: str, seed: int) -> Candidate:
+        return self._pool.submit(_generate, prompt, seed).result()
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)

@@ -1,0 +1,59 @@
+"""Heads of a pure-Python generator run in worker processes: the same candidates as in the
+task runner's threads, and a bad input comes back as the same error."""
+
+from __future__ import annotations
+
+import os
+import pickle
+
+import pytest
+
+from p2p_core.config import load_config
+from p2p_core.errors import DesignError, FormatError, InputError, StageError
+from p2p_flows.stages import Stages
+
+# no sequencer: nothing time-budgeted, so a head gives the same design wherever it runs
+UNCHECKED = ["sequencer=null", "run.heads=2"]
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: heads stay in threads")
+def test_a_head_in_a_worker_gives_the_same_candidate_as_in_process() -> None:
+    stages = Stages(load_config(None, overrides=UNCHECKED))
+    with stages.head_workers(2):
+        assert stages.head_worker_count == 2
+        remote = [stages.generate("a small table", seed) for seed in (0, 1)]
+    local = [Stages(load_config(None, overrides=UNCHECKED)).generate("a small table", seed)
+             for seed in (0, 1)]
+    assert [c.design.bricks for c in remote] == [c.design.bricks for c in local]
+    assert remote[0].design.bricks != remote[1].design.bricks
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: heads stay in threads")
+def test_an_input_error_in_a_worker_keeps_its_class_and_message() -> None:
+    config = load_config(None, overrides=[*UNCHECKED, "generator.params.strict=true"])
+    with pytest.raises(InputError) as local:
+        Stages(config).generate("a flurbleglop", 0)
+    stages = Stages(config)
+    with stages.head_workers(2), pytest.raises(InputError) as remote:
+        stages.generate("a flurbleglop", 0)
+    assert type(remote.value) is type(local.value) and str(remote.value) == str(local.value)
+
+
+def test_heads_stay_in_threads_when_asked_or_with_one_head() -> None:
+    off = Stages(load_config(None, overrides=[*UNCHECKED, "run.head_processes=false"]))
+    with off.head_workers(8):
+        assert off.head_worker_count == 0
+    one_head = Stages(load_config(None, overrides=UNCHECKED))
+    with one_head.head_workers(1):
+        assert one_head.head_worker_count == 0
+
+
+@pytest.mark.parametrize("error", [
+    FormatError("bad brick line", file="chair.txt", line=3),
+    DesignError("bricks 1 and 2 overlap", file="chair.json", bricks=(1, 2)),
+    StageError("the solver crashed", stage="stability", plugin="piqp", item="chair"),
+])
+def test_errors_cross_processes_unchanged(error: Exception) -> None:
+    again = pickle.loads(pickle.dumps(error))
+    assert type(again) is type(error) and str(again) == str(error)
+    assert vars(again) == vars(error)
