@@ -14,6 +14,7 @@ from p2p_core.artifacts import (
     Candidate,
     ExecutionReport,
     Ranking,
+    RepairReport,
     RunSummary,
     TaskPlan,
     TemporalPlanGraph,
@@ -39,7 +40,10 @@ BOOKLET_FILES = {
 DESIGN_FILES = {"design.ldr": ("LDraw (.ldr)", "best.ldr"),
                 "design.txt": ("BrickGPT text (.txt)", "best.txt"),
                 "design.json": ("p2p JSON (.json)", "best.json")}
-DOWNLOAD_ORDER = ("design.ldr", "design.txt", "design.json", "instructions.pdf",
+REPAIRED_FILES = {"repaired.ldr": ("Repaired design, LDraw (.ldr)", "repaired.ldr"),
+                  "repaired.json": ("Repaired design, p2p JSON (.json)", "repaired.json")}
+DOWNLOAD_ORDER = ("design.ldr", "design.txt", "design.json", "repaired.ldr", "repaired.json",
+                  "instructions.pdf",
                   "bricklink.xml", "design-steps.ldr", "instructions.html", "parts.csv")
 
 
@@ -64,7 +68,8 @@ def _artifact(run_dir: Path, relative: str | None, cls: type[A]) -> A | None:
 
 
 def chain_file(summary: RunSummary, stage: str) -> str | None:
-    """The run's file of a chain stage for its best design (``c<best>-`` in prompt runs)."""
+    """The run's file of a chain stage (or of its repaired design, ``repaired.json``) for
+    its best design (``c<best>-`` in prompt runs)."""
     if summary.best is not None and f"c{summary.best}-{stage}" in summary.files:
         return summary.files[f"c{summary.best}-{stage}"]
     return summary.files.get(stage)
@@ -95,6 +100,10 @@ def run_files(run_dir: Path, summary: RunSummary | None) -> dict[str, str]:
         for name, (_, role) in DESIGN_FILES.items():
             if role in summary.files:
                 table[name] = summary.files[role]
+        for name, (_, role) in REPAIRED_FILES.items():
+            relative = chain_file(summary, role)  # the built design, when it was edited
+            if relative is not None:
+                table[name] = relative
         if "best.heatmap" in summary.files:
             table["heatmap.png"] = summary.files["best.heatmap"]
         for role, relative in summary.files.items():
@@ -126,11 +135,31 @@ def _candidates(run_dir: Path, summary: RunSummary, base: str) -> list[dict[str,
             "n_bricks": len(candidate.design.bricks) if candidate else None,
             "seed": candidate.seed if candidate else None,
             "generator": candidate.generator if candidate else None,
+            # the generator's check: True (an order came with it), False (none), None (unchecked)
+            "build_order": (candidate.build_order.found
+                            if candidate and candidate.build_order else None),
             "image": f"{base}/candidate-{index}.png"
             if f"candidate{index}.png" in summary.files else None,
         })
         index += 1
     return result
+
+
+def repair_view(run_dir: Path, summary: RunSummary) -> dict[str, Any] | None:
+    """What the repairer did to the run's design (None: it was not called): every edit,
+    the share of bricks changed, or why no edit made it buildable."""
+    report = _artifact(run_dir, chain_file(summary, "repair"), RepairReport)
+    if report is None:
+        return None
+    return {
+        "buildable": report.buildable, "repaired": report.repaired,
+        "bricks_changed": report.bricks_changed, "share_changed": report.share_changed,
+        "voxels_added": report.voxels_added, "voxels_removed": report.voxels_removed,
+        "reason": report.reason or None,
+        "edits": [{"kind": e.kind, "note": e.note, "bricks_removed": e.bricks_removed,
+                   "bricks_added": e.bricks_added, "voxels_added": e.voxels_added,
+                   "voxels_removed": e.voxels_removed} for e in report.edits],
+    }
 
 
 def stopped_at(summary: RunSummary) -> str | None:
@@ -193,7 +222,7 @@ def run_view(run_id: str, run_dir: Path, record: WebRun | None) -> dict[str, Any
     summary = load_summary(run_dir)
     files = run_files(run_dir, summary)
     base = f"/api/runs/{run_id}/files"
-    labels = {**BOOKLET_FILES, **DESIGN_FILES}
+    labels = {**BOOKLET_FILES, **DESIGN_FILES, **REPAIRED_FILES}
     view: dict[str, Any] = {
         "run_id": run_id,
         "kind": record.kind if record else ("prompt" if summary and summary.prompt else "design"),
@@ -205,7 +234,7 @@ def run_view(run_id: str, run_dir: Path, record: WebRun | None) -> dict[str, Any
         "parent": {"run_id": record.parent, "candidate": record.candidate}
         if record and record.parent else None,
         "progress": run_progress(run_dir, record),
-        "summary": None, "candidates": [], "heatmap": None,
+        "summary": None, "candidates": [], "heatmap": None, "repair": None,
         "downloads": [{"name": n, "label": labels[n][0], "url": f"{base}/{n}?download=1"}
                       for n in DOWNLOAD_ORDER if n in files],
     }
@@ -214,6 +243,7 @@ def run_view(run_id: str, run_dir: Path, record: WebRun | None) -> dict[str, Any
             mode="json", include={"status", "best", "stable", "buildable", "simulated",
                                   "fallbacks", "times_s", "error"})
         view["candidates"] = _candidates(run_dir, summary, base)
+        view["repair"] = repair_view(run_dir, summary)
         view["heatmap"] = f"{base}/heatmap.png" if "heatmap.png" in files else None
     view["plan"] = _plan(run_dir, summary, files, base, record)
     return view

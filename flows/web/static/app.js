@@ -161,10 +161,31 @@ function renderRun(view) {
   replaceChildren($("progress"), view.progress.map((p) =>
     el("li", { class: p.state.replace(" ", "-"), "data-stage": p.stage },
       `${p.stage}: ${p.state}${p.detail ? ` (${p.detail})` : ""}`)));
+  renderRepair(view.repair);
   renderGallery(view);
   renderHeatmap(view);
   renderPlan(view);
   renderDownloads(view);
+}
+
+// A design is never changed silently: what the repairer edited, or why it could not.
+function renderRepair(repair) {
+  $("repair").hidden = !repair;
+  if (!repair) return;
+  let text;
+  if (repair.repaired) {
+    text = `The design was edited so that the arms can build it: ${repair.edits.length} edit(s), `
+      + `${repair.bricks_changed} bricks changed (${(100 * repair.share_changed).toFixed(1)} %), `
+      + `${repair.voxels_added} voxels added, ${repair.voxels_removed} removed. `
+      + "The original stays in the run folder; the repaired design is what was built.";
+  } else if (repair.buildable) {
+    text = "The repairer found an order for the design as given: nothing was changed.";
+  } else {
+    text = `No edit made the design buildable: ${repair.reason || "no reason given"}`;
+  }
+  $("repair-summary").textContent = text;
+  replaceChildren($("repair-edits"), repair.edits.map((e) => el("li", { "data-kind": e.kind },
+    `${e.kind}: ${e.note} (${e.bricks_removed} bricks out, ${e.bricks_added} in)`)));
 }
 
 function renderGallery(view) {
@@ -181,7 +202,8 @@ function renderGallery(view) {
     card.append(el("div", {}, `#${c.index}${c.rank ? ` · rank ${c.rank}` : ""}`));
     const score = c.score === null ? "no score" : `score ${c.score.toFixed(3)}`;
     const stable = c.stable === null ? "" : c.stable ? " · stable" : " · unstable";
-    card.append(el("div", { class: "facts" }, `${score}${stable} · ${c.n_bricks} bricks · seed ${c.seed}`));
+    const order = c.build_order === null ? "" : c.build_order ? " · build order checked" : " · no build order";
+    card.append(el("div", { class: "facts" }, `${score}${stable} · ${c.n_bricks} bricks · seed ${c.seed}${order}`));
     if (!c.chosen) {
       const button = el("button", { type: "button", class: "secondary plan-candidate", "data-candidate": c.index }, "Plan this one instead");
       button.disabled = !finished;
