@@ -90,6 +90,9 @@ def _repair(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str)
                  f"({result.times_s['repair']:.1f}s)")
         return f"{result.reason}; repair: {report.reason}"
     folder.design(f"{prefix}repaired", report.design, f"{prefix}repaired")
+    if stages.enabled("renderer"):  # the picture after the edits, beside the original's
+        folder.binary(f"{prefix}repaired.png", f"{prefix}repaired.png",
+                      tasks.render(stages, report.design))
     folder.artifact(f"{prefix}sequence-original", result.artifacts["sequence"],
                     f"{prefix}sequence-original.json")  # why the design as given failed
     result.design = report.design

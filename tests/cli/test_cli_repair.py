@@ -15,7 +15,7 @@ from p2p_test_support import run_cli, structure_path
 JSON_KEYS = {
     "buildable", "changed", "edits", "bricks_changed", "share_changed", "voxels_added",
     "voxels_removed", "original", "repaired", "reason", "unplaceable", "sequence_found",
-    "n_steps", "time_s", "rounds",
+    "n_steps", "time_s", "rounds", "pictures",
 }
 EDIT_KEYS = {"kind", "targets", "bricks_removed", "bricks_added", "voxels_added",
              "voxels_removed", "note"}
@@ -57,6 +57,13 @@ def test_a_design_with_no_order_is_propped_into_one(tmp_path: Path) -> None:
     assert len(fixed.bricks) == len(original.bricks) - removed + added
     assert data["n_steps"] == len(fixed.bricks)
     assert 0 < data["bricks_changed"] <= 0.25 * len(original.bricks)
+    # the pictures before and after lie beside the fixed design, and differ
+    pictures = data["pictures"]
+    assert pictures == {"before": str(tmp_path / "fixed.before.png"),
+                        "after": str(tmp_path / "fixed.after.png")}
+    before_png, after_png = (Path(pictures[k]).read_bytes() for k in ("before", "after"))
+    assert before_png.startswith(b"\x89PNG") and after_png.startswith(b"\x89PNG")
+    assert before_png != after_png
     # the written design sequences on its own, with the same default config
     again = run_cli("sequence", out, "--json", cwd=tmp_path)
     assert again.code == 0 and again.json()["found"] is True
@@ -114,6 +121,7 @@ def test_json_prints_exactly_one_document_with_the_keys(tmp_path: Path) -> None:
     assert data["buildable"] is True and data["changed"] is False and data["edits"] == []
     assert data["bricks_changed"] == 0 and data["voxels_added"] == data["voxels_removed"] == 0
     assert data["repaired"] == str(out) and data["n_steps"] == 3 and data["seed"] == 4
+    assert data["pictures"] is None and not list(tmp_path.glob("*.png"))  # nothing changed
     assert len(load_design(out).design.bricks) == 3
 
 

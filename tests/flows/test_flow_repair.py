@@ -25,6 +25,7 @@ def test_the_chain_takes_the_repaired_design_on(prefect_api_url, tmp_path: Path)
     original = load_design(faucet).design
     assert load_design(tmp_path / "best.json").design.bricks == original.bricks
     assert load_design(tmp_path / "repaired.json").design.bricks == report.design.bricks
+    assert (tmp_path / "repaired.png").read_bytes().startswith(b"\x89PNG")  # after the edits
     given = AssemblySequence.load(tmp_path / "sequence-original.json")
     assert not given.found and given.unplaceable  # why the design as given could not be built
 

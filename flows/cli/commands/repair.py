@@ -3,7 +3,9 @@
 Runs the configured repairer (``repairer:``, default ``retile``) through
 :class:`p2p_flows.stages.Stages`, judged by the configured sequencer and stability plugins.
 FIXED is written (atomically, format by extension) only when the design is buildable, as
-given or after the edits; it is never the input file. A design that stays unbuildable is an
+given or after the edits; it is never the input file. When edits were made and a renderer
+is configured, the pictures before and after go beside it (FIXED's stem + ``.before.png``
+and ``.after.png``). A design that stays unbuildable is an
 answer (exit 0, ``buildable: false`` with the reason), not an error. See docs/repair.md.
 """
 
@@ -15,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from p2p_core.artifacts import RepairReport
+from p2p_core.atomic import write_bytes_atomic
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
@@ -73,8 +76,10 @@ def run(args: argparse.Namespace) -> int:
     check_out(args.file, args.out)
     loaded = read_design(args, config)
     design = loaded.design
-    report: RepairReport = Stages(config).repair(design)
+    stages = Stages(config)
+    report: RepairReport = stages.repair(design)
     written: Path | None = None
+    pictures: dict[str, Path] = {}
     if report.buildable:
         steps = None
         if args.out.suffix.lower() in (".ldr", ".mpd") and report.sequence is not None:
@@ -82,12 +87,25 @@ def run(args: argparse.Namespace) -> int:
         try:
             written = save_design(report.design, args.out, steps=steps,
                                   inventory=config.inventory)
+            pictures = before_after(stages, design, report, args.out)
         except OSError as exc:
             raise InputError(f"--out {args.out}: cannot write ({exc.strerror or exc})") from None
     data = summary(report, design, str(args.file), written)
+    data["pictures"] = {k: str(v) for k, v in pictures.items()} or None
     data["skipped_lines"] = [str(p) for p in loaded.problems]
     emit(data, as_json=args.json, human=human(report, str(args.file), str(args.out), written))
     return 0
+
+
+def before_after(stages: Stages, original: BrickDesign, report: RepairReport,
+                 out: Path) -> dict[str, Path]:
+    """The design before and after the edits as pictures beside ``out`` (none when nothing
+    was changed or no renderer is configured)."""
+    if not report.repaired or not stages.enabled("renderer"):
+        return {}
+    return {when: write_bytes_atomic(out.with_name(f"{out.stem}.{when}.png"),
+                                     stages.render(design))
+            for when, design in (("before", original), ("after", report.design))}
 
 
 def summary(report: RepairReport, original: BrickDesign, file: str,
