@@ -23,7 +23,8 @@ from p2p_flows.design_flow import run_design
 from p2p_flows.prompt_flow import run_prompt
 
 SUMMARY_COLUMNS = (
-    "id", "status", "error", "stable", "buildable", "simulated", "run_dir", "seconds",
+    "id", "status", "error", "stable", "buildable", "simulated", "repaired", "run_dir",
+    "seconds",
 )
 
 
@@ -40,7 +41,8 @@ def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,
               out: Path) -> dict[str, Any]:
     start = time.perf_counter()
     row: dict[str, Any] = {"id": item_id, "status": "failed", "error": None, "stable": None,
-                           "buildable": None, "simulated": None, "run_dir": None}
+                           "buildable": None, "simulated": None, "repaired": None,
+                           "run_dir": None}
     try:
         config = _item_config(job, base_dir, item)
         run_dir = out / item_id
@@ -52,6 +54,7 @@ def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,
             summary = run_design(config, base_dir / str(item.design), run_dir)
         row["stable"], row["buildable"] = summary.stable, summary.buildable
         row["simulated"] = summary.simulated
+        row["repaired"] = summary.repaired  # the design built is the repairer's edit
         row["status"] = "succeeded" if summary.status == "completed" else "failed"
         row["error"] = summary.error if summary.status != "completed" else None
     except Exception as exc:  # an item's error is its row, never the batch's end

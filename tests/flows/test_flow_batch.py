@@ -81,3 +81,24 @@ def test_run_refuses_a_blank_or_huge_prompt_before_starting(tmp_path):
     result = run_cli("run", "x" * 2001, "--out", tmp_path)
     assert result.code == 2 and result.stderr.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_design_item_with_no_order_is_repaired_and_says_so(prefect_api_url, tmp_path):
+    (tmp_path / "designs").mkdir()
+    shutil.copy(structure_path("apexmr_faucet"), tmp_path / "designs" / "faucet.json")
+    shutil.copy(structure_path("apexmr_tower"), tmp_path / "designs" / "tower.json")
+    job = {"concurrency": 1, "config": {"allocator": None},
+           "items": [{"id": "faucet", "design": "designs/faucet.json"},
+                     {"id": "tower", "design": "designs/tower.json"}]}
+    (tmp_path / "job.yaml").write_text(json.dumps(job))
+    result = run_cli("batch", tmp_path / "job.yaml", "--out", tmp_path / "out", "--json",
+                     env={"PREFECT_API_URL": prefect_api_url})
+    assert result.code == 0, result.stderr
+    report = result.json()
+    rows = {row["id"]: row for row in report["items"]}
+    assert rows["faucet"]["repaired"] is True and rows["tower"]["repaired"] is False
+    faucet = Path(rows["faucet"]["run_dir"])
+    assert (faucet / "repair.json").exists() and (faucet / "repaired.json").exists()
+    with (Path(report["out_dir"]) / "batch.csv").open() as handle:
+        assert {r["id"]: r["repaired"] for r in csv.DictReader(handle)} == {
+            "faucet": "True", "tower": "False"}
