@@ -10,7 +10,7 @@ are the same fields in each generator's params (:class:`BuildabilityParams`).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -62,16 +62,25 @@ class LayoutBuildabilityParams(BuildabilityParams):
         "GP4 cell pushes up from below no lower than layer 7); 0: off")
     span_reach: int = Field(default=2, ge=1, le=16,
                             description="how far a low span may reach from a leg, studs")
+    closer_legs: bool = Field(
+        default=True, description="when the first layout gets no order, lay the voxels out "
+        "again with legs one stud closer (``span_reach - 1``), where that adds legs")
 
 
 def legs_under_low_spans(voxels: BoolGrid, params: LayoutBuildabilityParams,
-                         constraints: GenerationConstraints) -> tuple[BoolGrid, int]:
-    """Legs under low spans, when the design is to be checked (see
-    ``span_legs_below_layer``): the voxels and how many were added."""
+                         constraints: GenerationConstraints) -> list[tuple[BoolGrid, int]]:
+    """The voxels to lay out in turn, each with the voxels of legs it added: with legs under
+    low spans ``span_reach`` apart, then (``closer_legs``) one stud closer where that adds
+    any; only the voxels as given when the design is not to be checked."""
     checking = params.buildable and getattr(constraints, "sequencer", None) is not None
     if not checking or not params.span_legs_below_layer:
-        return voxels, 0
-    return support_spans(voxels, params.span_legs_below_layer, params.span_reach)
+        return [(voxels, 0)]
+    variants = [support_spans(voxels, params.span_legs_below_layer, params.span_reach)]
+    if params.closer_legs and params.span_reach > 1:
+        closer = support_spans(voxels, params.span_legs_below_layer, params.span_reach - 1)
+        if closer[1] > variants[0][1]:
+            variants.append(closer)
+    return variants
 
 
 def with_legs_noted(candidate: Candidate, legs: int) -> Candidate:
@@ -128,23 +137,30 @@ def order_or_repair(design: BrickDesign, params: BuildabilityParams,
 
 
 def first_buildable_layout(
-        build: Callable[[np.random.SeedSequence, dict[str, Any]], BuildResult],
-        build_seed: np.random.SeedSequence, layouts: int, params: BuildabilityParams,
-        constraints: GenerationConstraints, seed: int, deadline: float, repairer: str,
-        meta: dict[str, Any]) -> tuple[BuildResult, RepairReport | None]:
-    """The first layout of the same voxels (``build(layout_seed, meta)``, up to ``layouts``)
-    whose stable design gets a build order, or the last one tried; each new layout's meta
-    says which layout it is and why the one before failed."""
-    seeds = [build_seed, *build_seed.spawn(layouts - 1)]
+        build: Callable[[BoolGrid, np.random.SeedSequence, dict[str, Any]], BuildResult],
+        grids: Sequence[BoolGrid], build_seed: np.random.SeedSequence, layouts: int,
+        params: BuildabilityParams, constraints: GenerationConstraints, seed: int,
+        deadline: float, repairer: str,
+        meta: dict[str, Any]) -> tuple[BuildResult, RepairReport | None, int]:
+    """The first layout (``build(grid, layout_seed, meta)``) whose stable design gets a build
+    order, or the last one tried; and which of ``grids`` it laid out. Layout k lays out
+    ``grids[k]`` (the last one once they are used up), up to ``layouts`` or ``len(grids)``
+    layouts; a layout with other voxels still to come leaves them their share of the time.
+    Each new layout's meta says which one it is and why the one before failed."""
+    started = time.perf_counter()
+    seeds = [build_seed, *build_seed.spawn(max(layouts, len(grids)) - 1)]
     for tried, layout_seed in enumerate(seeds, start=1):
-        result = build(layout_seed, meta)
-        repair = (order_or_repair(result.design, params, constraints, seed, deadline, repairer)
-                  if result.stable else None)
+        which = min(tried, len(grids)) - 1
+        own_deadline = deadline if which == len(grids) - 1 else (
+            started + (deadline - started) * tried / len(grids))
+        result = build(grids[which], layout_seed, meta)
+        repair = (order_or_repair(result.design, params, constraints, seed, own_deadline,
+                                  repairer) if result.stable else None)
         if repair is None or repair.buildable or time.perf_counter() > deadline:
             break
         meta = {**meta, "buildability_layouts_tried": tried + 1,
                 "last_layout_failure": f"layout {tried}: {repair.reason}"[:300]}
-    return result, repair
+    return result, repair, which
 
 
 def with_build_order(candidate: Candidate, repair: RepairReport,

@@ -23,7 +23,7 @@ from pydantic import Field
 from p2p_core.artifacts import Candidate
 from p2p_core.errors import InputError, StageError
 from p2p_core.generation.build import BuildResult, RepairBudget, build_design
-from p2p_core.generation.voxels import voxel_iou
+from p2p_core.generation.voxels import BoolGrid, voxel_iou
 from p2p_core.protocols import GenerationConstraints
 from p2p_core.repair.buildability import (
     LayoutBuildabilityParams,
@@ -71,18 +71,20 @@ class MeshGenerator:
         if not voxels.grid.any():
             raise InputError(f"{path}: the mesh gives no voxels in the world")
         p = self.params
-        grid, legs = legs_under_low_spans(voxels.grid, p, constraints)
+        variants = legs_under_low_spans(voxels.grid, p, constraints)
 
-        def build(layout_seed: np.random.SeedSequence, meta: dict[str, Any]) -> BuildResult:
+        def build(grid: BoolGrid, layout_seed: np.random.SeedSequence,
+                  meta: dict[str, Any]) -> BuildResult:
             return build_design(
                 grid, constraints, np.random.default_rng(layout_seed), color=p.color,
                 budget=RepairBudget(p.connect_rounds, p.stability_checks, p.layouts),
                 source=f"p2p mesh generator: {path.name}", meta=meta)
 
-        result, repair = first_buildable_layout(
-            build, np.random.SeedSequence(seed), p.buildability_layouts, p, constraints, seed,
-            started + p.buildability_budget_s, f"{self.name}-buildability",
-            {"mesh": str(path), "fill": p.fill, "seed": seed})
+        result, repair, which = first_buildable_layout(
+            build, [grid for grid, _ in variants], np.random.SeedSequence(seed),
+            p.buildability_layouts, p, constraints, seed, started + p.buildability_budget_s,
+            f"{self.name}-buildability", {"mesh": str(path), "fill": p.fill, "seed": seed})
+        legs = variants[which][1]
         design = repair.design if repair is not None and repair.buildable else result.design
         problems = design_problems(design, constraints.inventory, constraints.world)
         if problems:

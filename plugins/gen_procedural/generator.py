@@ -54,14 +54,16 @@ class ProceduralGenerator:
                             max_chars=self.params.max_prompt_chars)
         shape_seed, build_seed = np.random.SeedSequence(seed).spawn(2)
         shape = draw(spec, np.random.default_rng(shape_seed), constraints.world)
-        voxels, legs = legs_under_low_spans(shape.voxels, self.params, constraints)
+        variants = legs_under_low_spans(shape.voxels, self.params, constraints)
         meta = {"category": spec.category, "prompt_match": spec.match, "shape": shape.params,
                 "seed": seed}
-        result, repair = first_buildable_layout(
-            lambda layout_seed, layout_meta: self._build(voxels, constraints, layout_seed,
-                                                         spec, layout_meta),
-            build_seed, self.params.buildability_layouts, self.params, constraints, seed,
-            started + self.params.buildability_budget_s, f"{self.name}-buildability", meta)
+        result, repair, which = first_buildable_layout(
+            lambda grid, layout_seed, layout_meta: self._build(grid, constraints, layout_seed,
+                                                               spec, layout_meta),
+            [grid for grid, _ in variants], build_seed, self.params.buildability_layouts,
+            self.params, constraints, seed, started + self.params.buildability_budget_s,
+            f"{self.name}-buildability", meta)
+        legs = variants[which][1]
         design = repair.design if repair is not None and repair.buildable else result.design
         problems = design_problems(design, constraints.inventory, constraints.world)
         if problems:  # the tiler only places inventory bricks in free cells: this is a bug
