@@ -2,7 +2,7 @@
 designs can be planned, with the buildability loop (generator check, repair) and without it.
 
 Run: .venv/bin/python benchmarks/bench_buildable.py [--seeds 2] [--prompts N] [--every K]
-     [--designs N] [--skip-prompts] [--skip-designs]
+     [--start I] [--designs N] [--skip-prompts] [--skip-designs]
 
 The baseline, in the same run, is the same code with the loop off: the generator does not
 check build orders (``generator.params.buildable=false``) and there is no repairer
@@ -160,13 +160,15 @@ def main() -> None:
     parser.add_argument("--prompts", type=int, default=None, help="the first N prompts only")
     parser.add_argument("--every", type=int, default=1, metavar="K",
                         help="every K-th prompt only (a spread over categories and open-world)")
+    parser.add_argument("--start", type=int, default=0, metavar="I",
+                        help="with --every: begin at prompt I (0-based), for another spread")
     parser.add_argument("--designs", type=int, default=None, help="the first N designs only")
     parser.add_argument("--skip-prompts", action="store_true")
     parser.add_argument("--skip-designs", action="store_true")
     args = parser.parse_args()
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("PREFECT_LOGGING_LEVEL", "WARNING")  # the table, not task logs
-    prompts = [*CATEGORY_PROMPTS, *OPEN_PROMPTS][::args.every][:args.prompts]
+    prompts = [*CATEGORY_PROMPTS, *OPEN_PROMPTS][args.start::args.every][:args.prompts]
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["PREFECT_HOME"] = str(Path(tmp) / "home")
         if not args.skip_designs:
