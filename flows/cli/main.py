@@ -9,6 +9,7 @@ import traceback
 from collections.abc import Sequence
 
 from p2p_core.errors import InputError, P2PError
+from p2p_flows.cli.output import stdout_for_json_only
 
 COMMANDS = (
     "info",
@@ -55,7 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # argparse already printed its one-line usage error
         return int(exc.code or 0)
     try:
-        return int(args.func(args))
+        with stdout_for_json_only(bool(getattr(args, "json", False))):
+            return int(args.func(args))
     except InputError as exc:
         if verbose:
             traceback.print_exc()
