@@ -28,7 +28,8 @@ SUMMARY_COLUMNS = (
 )
 
 
-def _item_config(job: BatchJob, base_dir: Path, item: BatchItem) -> P2PConfig:
+def item_config(job: BatchJob, base_dir: Path, item: BatchItem) -> P2PConfig:
+    """The effective config of one item: the job's config with the item's ``set``."""
     if isinstance(job.config, str):
         data = read_yaml(base_dir / job.config)
     else:
@@ -44,7 +45,7 @@ def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,
                            "buildable": None, "simulated": None, "repaired": None,
                            "run_dir": None}
     try:
-        config = _item_config(job, base_dir, item)
+        config = item_config(job, base_dir, item)
         run_dir = out / item_id
         run_dir.mkdir(parents=True, exist_ok=True)
         row["run_dir"] = str(run_dir)

@@ -55,6 +55,22 @@ class Stages:
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__init__(state["config"])  # type: ignore[misc]
 
+    def check_choices(self, *, names_only: bool = False) -> None:
+        """Every configured stage names an installed plugin whose params validate; else the
+        first that does not, as an :class:`InputError` (before anything runs).
+        ``names_only``: the names alone, importing no plugin."""
+        config = self.config
+        chosen = [(stage, choice) for stage in STAGE_ORDER
+                  if (choice := getattr(config, stage)) is not None]
+        allow, deny = config.plugins.allow, config.plugins.deny
+        for stage, choice in chosen:  # names first: no plugin is imported for a typo
+            registry.installed_entry(stage, choice.name, allow=allow, deny=deny)
+        if names_only:
+            return
+        for stage, choice in chosen:
+            cls = registry.load_class(stage, choice.name, allow=allow, deny=deny)
+            registry.validate_params(cls, choice.params, where=stage)
+
     def enabled(self, stage: str) -> bool:
         return getattr(self.config, stage) is not None
 

@@ -105,14 +105,15 @@ def installed(
     return found
 
 
-def load_class(
+def installed_entry(
     stage_or_group: str,
     name: str,
     *,
     allow: Iterable[str] | None = None,
     deny: Iterable[str] = (),
-) -> type[Any]:
-    """The plugin class registered as ``name``; unknown names list what is installed."""
+) -> EntryPoint:
+    """The entry point of plugin ``name``, not yet imported; unknown names list what is
+    installed (and the closest name)."""
     group = _group_name(stage_or_group)
     deny = tuple(deny)
     candidates = {ep.name: ep for ep in _entry_points(group) if _allowed(ep.name, allow, deny)}
@@ -127,8 +128,21 @@ def load_class(
             f"no {group} plugin named {name!r}{blocked}; installed: "
             f"{', '.join(names) or '(none)'}{hint}"
         )
+    return candidates[name]
+
+
+def load_class(
+    stage_or_group: str,
+    name: str,
+    *,
+    allow: Iterable[str] | None = None,
+    deny: Iterable[str] = (),
+) -> type[Any]:
+    """The plugin class registered as ``name``; unknown names list what is installed."""
+    group = _group_name(stage_or_group)
+    entry = installed_entry(stage_or_group, name, allow=allow, deny=deny)
     try:
-        cls = candidates[name].load()
+        cls = entry.load()
     except (ImportError, AttributeError) as exc:
         raise PluginNotFoundError(
             f"{group} plugin {name!r} is installed but cannot be imported: {exc}"

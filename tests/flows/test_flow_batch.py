@@ -83,6 +83,27 @@ def test_run_refuses_a_blank_or_huge_prompt_before_starting(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize(("setting", "named"), [
+    ("generator.name=nosuch", "no p2p.generators plugin named 'nosuch'"),
+    ("generator.params.layouts=0", "generator.params.layouts"),
+])
+def test_run_refuses_an_unknown_plugin_or_bad_param_before_starting(tmp_path, setting, named):
+    result = run_cli("run", "a chair", "--set", setting, "--out", tmp_path)
+    assert result.code == 2 and result.stdout == ""
+    assert result.stderr.count("\n") == 1 and named in result.stderr
+    assert list(tmp_path.iterdir()) == []  # no run folder, no Prefect server
+
+
+def test_a_batch_with_a_bad_item_is_refused_before_any_item_runs(tmp_path):
+    job = {"items": [{"id": "fine", "prompt": "a small mug"},
+                     {"id": "typo", "prompt": "a chair", "set": {"ranker.name": "physcal"}}]}
+    (tmp_path / "job.yaml").write_text(json.dumps(job))
+    result = run_cli("batch", tmp_path / "job.yaml", "--out", tmp_path / "out")
+    assert result.code == 2 and result.stderr.count("\n") == 1
+    assert "item typo" in result.stderr and "did you mean 'physical'" in result.stderr
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("summary.json"))
+
+
 def test_a_design_item_with_no_order_is_repaired_and_says_so(prefect_api_url, tmp_path):
     (tmp_path / "designs").mkdir()
     shutil.copy(structure_path("apexmr_faucet"), tmp_path / "designs" / "faucet.json")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from p2p_core.batch import load_batch_job
+from p2p_core.batch import BatchJob, load_batch_job
+from p2p_core.errors import InputError
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
 
@@ -18,11 +19,30 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.set_defaults(func=run)
 
 
+def check_items(job: BatchJob, path: Path) -> None:
+    """Every item's config builds and names installed plugins with valid params, before
+    any item runs (an invalid job exits 2, naming the item)."""
+    from p2p_flows.batch_flow import item_config
+    from p2p_flows.stages import Stages
+
+    for item, item_id in zip(job.items, job.item_ids(), strict=True):
+        try:
+            Stages(item_config(job, path.parent, item)).check_choices(names_only=True)
+        except InputError as exc:
+            raise InputError(f"{path}: item {item_id}: {exc}") from None
+    for item, item_id in zip(job.items, job.item_ids(), strict=True):
+        try:
+            Stages(item_config(job, path.parent, item)).check_choices()
+        except InputError as exc:
+            raise InputError(f"{path}: item {item_id}: {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     job = load_batch_job(args.job)
     prefect_defaults(results_dir=args.out / ".p2p-cache")
     from p2p_flows.batch_flow import p2p_batch
 
+    check_items(job, args.job)
     report = p2p_batch(job=job.model_dump(mode="json"), base_dir=str(args.job.parent),
                        out_dir=str(args.out))
     lines = [f"{r['id']}: {r['status']}" + (f" ({r['error']})" if r["error"] else "")

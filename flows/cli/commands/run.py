@@ -12,6 +12,7 @@ from p2p_core.runs import new_run_dir
 from p2p_flows.cli.common import add_config_arguments, read_config
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
+from p2p_flows.stages import Stages
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -28,6 +29,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     config = read_config(args)
     prompt = validate_prompt(args.prompt, config.run.max_prompt_chars)
+    Stages(config).check_choices()  # a wrong plugin name or param: one line, before Prefect
     out = args.out or Path(config.run.out_dir)
     run_dir = args.run_dir or new_run_dir(out, prompt)
     run_dir.mkdir(parents=True, exist_ok=True)
