@@ -25,16 +25,18 @@ def check_items(job: BatchJob, path: Path) -> None:
     from p2p_flows.batch_flow import item_config
     from p2p_flows.stages import Stages
 
+    items: list[tuple[str, Stages]] = []
     for item, item_id in zip(job.items, job.item_ids(), strict=True):
         try:
-            Stages(item_config(job, path.parent, item)).check_choices(names_only=True)
+            items.append((item_id, Stages(item_config(job, path.parent, item))))
         except InputError as exc:
             raise InputError(f"{path}: item {item_id}: {exc}") from None
-    for item, item_id in zip(job.items, job.item_ids(), strict=True):
-        try:
-            Stages(item_config(job, path.parent, item)).check_choices()
-        except InputError as exc:
-            raise InputError(f"{path}: item {item_id}: {exc}") from None
+    for names_only in (True, False):  # every name before any plugin is imported
+        for item_id, stages in items:
+            try:
+                stages.check_choices(names_only=names_only)
+            except InputError as exc:
+                raise InputError(f"{path}: item {item_id}: {exc}") from None
 
 
 def run(args: argparse.Namespace) -> int:
