@@ -30,12 +30,15 @@ SUMMARY_COLUMNS = (
 
 def item_config(job: BatchJob, base_dir: Path, item: BatchItem) -> P2PConfig:
     """The effective config of one item: the job's config with the item's ``set``."""
+    source = "config"
     if isinstance(job.config, str):
-        data = read_yaml(base_dir / job.config)
+        source = str(base_dir / job.config)
+        data = read_yaml(source)
     else:
         data = dict(job.config or {})
+    # A problem is blamed on the config file, the item's ``set:`` or a P2P__ variable.
     return build_config(data, environ=os.environ, overrides=item.overrides(),
-                        source=f"item {item.id or '?'} config")
+                        source=source, set_label="set")
 
 
 def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,

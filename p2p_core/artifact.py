@@ -9,6 +9,7 @@ from typing import Any, ClassVar, Self
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from p2p_core.errors import FormatError, SchemaVersionError
+from p2p_core.pydantic_errors import describe
 
 
 class Artifact(BaseModel):
@@ -49,7 +50,7 @@ class Artifact(BaseModel):
         try:
             return cls.model_validate(raw)
         except ValidationError as exc:
-            raise FormatError(_first_problem(exc), file=source) from None
+            raise FormatError(describe(exc), file=source) from None
 
     @classmethod
     def load(cls, path: str | Path) -> Self:
@@ -68,10 +69,3 @@ class Artifact(BaseModel):
 
         return write_text_atomic(Path(path), self.to_json_text() + "\n")
 
-
-def _first_problem(exc: ValidationError) -> str:
-    errors = exc.errors()
-    first = errors[0]
-    where = ".".join(str(p) for p in first["loc"]) or "(top level)"
-    more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
-    return f"{where}: {first['msg']}{more}"

@@ -16,8 +16,9 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from p2p_core.config import read_yaml, validation_problems
+from p2p_core.config import read_yaml
 from p2p_core.errors import ConfigError
+from p2p_core.pydantic_errors import describe
 
 
 class BatchItem(BaseModel):
@@ -73,4 +74,4 @@ def load_batch_job(path: str | Path) -> BatchJob:
     try:
         return BatchJob.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(f"{path}: {validation_problems(exc)}") from None
+        raise ConfigError(describe(exc, str(path))) from None

@@ -8,8 +8,9 @@ Precedence, lowest first (stated once, here and in ``docs/config.md``):
 4. command-line overrides ``--set section.key=value``.
 
 Values from 3 and 4 are parsed as YAML scalars/flow collections (``3`` is an int, ``[1,2]`` a
-list, ``true`` a bool). Each plugin owns the model of its ``params``; those are checked when
-the plugin is loaded (``p2p check-config`` does so for every stage).
+list, ``true`` a bool). A value that is wrong is blamed on the layer that set it (the file,
+``P2P__RUN__SEED``, ``--set run.seed=...``). Each plugin owns the model of its ``params``;
+those are checked when the plugin is loaded (``p2p check-config`` does so for every stage).
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from p2p_core.bricks import Inventory, WorldSize
 from p2p_core.errors import ConfigError
+from p2p_core.pydantic_errors import describe
+from p2p_core.safe_yaml import YamlRefused, parse_yaml, read_yaml_file
 
 ENV_PREFIX = "P2P__"
 
@@ -122,18 +125,8 @@ class P2PConfig(_Strict):
 
 
 def read_yaml(path: str | Path) -> dict[str, Any]:
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path}: cannot read config ({exc.__class__.__name__})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise ConfigError(f"{path}{line}: {problem}") from None
+    """A config file's mapping of sections (bounded and JSON-like: :mod:`p2p_core.safe_yaml`)."""
+    data = read_yaml_file(path)
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -151,9 +144,13 @@ def _deep_merge(base: dict[str, Any], top: dict[str, Any]) -> dict[str, Any]:
     return merged
 
 
-def _parse_value(text: str) -> Any:
+def _parse_value(text: str, origin: str) -> Any:
+    """An override's value as YAML (``3`` an int, ``[1,2]`` a list); text that is no YAML
+    stays the text, but what no config file may hold is refused here too."""
     try:
-        return yaml.safe_load(text)
+        return parse_yaml(text)
+    except YamlRefused as exc:
+        raise ConfigError(f"{origin}: {exc.reason}") from None
     except yaml.YAMLError:
         return text
 
@@ -174,23 +171,46 @@ def set_dotted(data: dict[str, Any], dotted: str, value: Any, origin: str) -> No
     node[keys[-1]] = value
 
 
-def parse_overrides(items: Iterable[str]) -> list[tuple[str, Any]]:
-    parsed = []
-    for item in items:
-        key, sep, value = item.partition("=")
+def _shown(text: str, limit: int = 60) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def override_layers(
+    environ: Mapping[str, str], overrides: Iterable[str], *, env_prefix: str = ENV_PREFIX,
+    set_label: str = "--set",
+) -> list[tuple[str, Any, str]]:
+    """The environment's ``PREFIX__A__B`` variables (sorted), then the ``a.b=value``
+    overrides, as (key path, value, who set it) in the order they apply."""
+    layers = []
+    for name, text in sorted(environ.items()):
+        if name.startswith(env_prefix) and len(name) > len(env_prefix):
+            dotted = name[len(env_prefix):].lower().replace("__", ".")
+            origin = f"environment {name}"
+            layers.append((dotted, _parse_value(text, origin), origin))
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        origin = f"{set_label} {_shown(item)}"
         if not sep or not key.strip():
-            raise ConfigError(f"--set {item!r}: expected key.path=value")
-        parsed.append((key.strip(), _parse_value(value)))
-    return parsed
+            raise ConfigError(f"{origin}: expected key.path=value")
+        layers.append((key.strip(), _parse_value(text, origin), origin))
+    return layers
 
 
-def env_overrides(environ: Mapping[str, str]) -> list[tuple[str, Any]]:
-    found = []
-    for name, value in sorted(environ.items()):
-        if name.startswith(ENV_PREFIX) and len(name) > len(ENV_PREFIX):
-            dotted = name[len(ENV_PREFIX):].lower().replace("__", ".")
-            found.append((dotted, _parse_value(value)))
-    return found
+def apply_overrides(
+    data: dict[str, Any], environ: Mapping[str, str] | None, overrides: Iterable[str], *,
+    env_prefix: str = ENV_PREFIX, set_label: str = "--set",
+) -> dict[tuple[str, ...], str]:
+    """Set every override of :func:`override_layers` in ``data``; returns who set which key
+    path (for :func:`p2p_core.pydantic_errors.describe` to blame the right one)."""
+    origins: dict[tuple[str, ...], str] = {}
+    for dotted, value, origin in override_layers(environ or {}, overrides,
+                                                 env_prefix=env_prefix, set_label=set_label):
+        set_dotted(data, dotted, value, origin)
+        keys = tuple(dotted.split("."))
+        for replaced in [k for k in origins if k[: len(keys)] == keys]:
+            del origins[replaced]  # a later layer set the whole of it
+        origins[keys] = origin
+    return origins
 
 
 def build_config(
@@ -199,31 +219,19 @@ def build_config(
     environ: Mapping[str, str] | None = None,
     overrides: Iterable[str] = (),
     source: str = "config",
+    set_label: str = "--set",
 ) -> P2PConfig:
-    """Merge the layers in the documented order and validate the result."""
+    """Merge the layers in the documented order and validate the result; each problem is
+    blamed on its layer (``source`` for the data, ``set_label`` for the overrides)."""
     # Overrides may name keys inside a default section (--set sequencer.params.x=1), so the
     # layers are merged onto the defaults' own tree; a section given as null stays null.
     defaults = P2PConfig().model_dump(mode="json")
     merged = _deep_merge(defaults, json.loads(json.dumps(dict(data or {}))))
-    for dotted, value in env_overrides(environ or {}):
-        set_dotted(merged, dotted, value, f"environment {ENV_PREFIX}{dotted}")
-    for dotted, value in parse_overrides(overrides):
-        set_dotted(merged, dotted, value, f"--set {dotted}")
+    origins = apply_overrides(merged, environ, overrides, set_label=set_label)
     try:
         return P2PConfig.model_validate(merged)
     except ValidationError as exc:
-        raise ConfigError(f"{source}: {validation_problems(exc)}") from None
-
-
-def validation_problems(exc: ValidationError, limit: int = 4) -> str:
-    """Every problem of a validation error on one line: ``key.path: reason; ...``."""
-    problems = []
-    for error in exc.errors():
-        key = ".".join(str(p) for p in error["loc"]) or "(top level)"
-        message = "unknown key" if error["type"] == "extra_forbidden" else error["msg"]
-        problems.append(f"{key}: {message}")
-    more = f" (+{len(problems) - limit} more)" if len(problems) > limit else ""
-    return "; ".join(problems[:limit]) + more
+        raise ConfigError(describe(exc, source, origins=origins)) from None
 
 
 def load_config(

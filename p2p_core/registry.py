@@ -22,6 +22,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from p2p_core.errors import ConfigError, PluginNotFoundError
+from p2p_core.pydantic_errors import describe
 
 API_VERSION = 1
 
@@ -168,9 +169,7 @@ def validate_params(cls: type[Any], params: dict[str, Any], *, where: str) -> Ba
     try:
         return params_model(cls).model_validate(params)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        key = ".".join(str(p) for p in first["loc"])
-        raise ConfigError(f"{where}.params.{key}: {first['msg']}") from None
+        raise ConfigError(describe(exc, prefix=(where, "params"))) from None
 
 
 def create(

@@ -15,19 +15,12 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from p2p_core.bricks import Inventory, WorldSize
-from p2p_core.config import (
-    PluginChoice,
-    PluginFilter,
-    env_overrides,
-    parse_overrides,
-    read_yaml,
-    set_dotted,
-    validation_problems,
-)
+from p2p_core.config import PluginChoice, PluginFilter, apply_overrides, read_yaml
 from p2p_core.errors import ConfigError
 from p2p_core.generation.lexicon import CATEGORIES
 from p2p_core.learning.admission import BrickOrder
 from p2p_core.learning.splits import SplitFractions
+from p2p_core.pydantic_errors import describe
 
 BuildStage = Literal["sequencer", "allocator", "motion_planner", "scheduler", "robot"]
 DEFAULT_BUILDABLE_STAGES: tuple[BuildStage, ...] = ("sequencer", "allocator")
@@ -164,14 +157,11 @@ def _load(model: type[BaseModel], path: Path, prefix: str, environ: Mapping[str,
     # Relative paths of the config start from its folder (or from base_dir, itself
     # relative to that folder).
     data["base_dir"] = str((path.resolve().parent / str(data.get("base_dir", "."))).resolve())
-    environ = {k.replace(prefix, "P2P__", 1): v for k, v in (environ or {}).items()
-               if k.startswith(prefix)}
-    for dotted, value in [*env_overrides(environ), *parse_overrides(overrides)]:
-        set_dotted(data, dotted, value, f"override {dotted}")
+    origins = apply_overrides(data, environ, overrides, env_prefix=prefix)
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(f"{path}: {validation_problems(exc)}") from None
+        raise ConfigError(describe(exc, str(path), origins=origins)) from None
 
 
 def load_train_config(path: str | Path, *, environ: Mapping[str, str] | None = None,

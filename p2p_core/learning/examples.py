@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from p2p_core.atomic import write_text_atomic
 from p2p_core.errors import FormatError
+from p2p_core.pydantic_errors import describe
 
 Split = Literal["train", "validation", "test"]
 SPLITS: tuple[Split, ...] = ("train", "validation", "test")
@@ -71,6 +72,4 @@ def read_examples(path: Path) -> Iterator[TrainingExample]:
             try:
                 yield TrainingExample.model_validate_json(line)
             except ValidationError as exc:
-                first = exc.errors()[0]
-                where = ".".join(str(p) for p in first["loc"]) or "line"
-                raise FormatError(f"{where}: {first['msg']}", file=str(path), line=number) from None
+                raise FormatError(describe(exc), file=str(path), line=number) from None

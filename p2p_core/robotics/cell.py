@@ -15,14 +15,15 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from p2p_core.errors import ConfigError
+from p2p_core.pydantic_errors import describe
 from p2p_core.robotics.chain import CollisionShape, KinematicChain, with_tool_length
 from p2p_core.robotics.ik import IKBatch, IKOptions, IKSolver
 from p2p_core.robotics.spatial import Array, invert, pose_xyz_yaw
 from p2p_core.robotics.urdf import load_chain
+from p2p_core.safe_yaml import read_yaml_file
 
 Vec3 = tuple[float, float, float]
 Edge = Literal["x_min", "x_max", "y_min", "y_max"]
@@ -165,19 +166,11 @@ class CellSpec(_Strict):
 
 def read_cell_spec(path: str | Path) -> CellSpec:
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path}: cannot read cell file ({exc.__class__.__name__})") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: invalid YAML ({exc.__class__.__name__})") from None
+    data = read_yaml_file(path, "cell file")
     try:
         return CellSpec.model_validate(data)
     except ValidationError as exc:
-        first = exc.errors()[0]
-        key = ".".join(str(p) for p in first["loc"]) or "(top level)"
-        message = "unknown key" if first["type"] == "extra_forbidden" else first["msg"]
-        raise ConfigError(f"{path}: {key}: {message}") from None
+        raise ConfigError(describe(exc, str(path))) from None
 
 
 @dataclass(frozen=True, eq=False)

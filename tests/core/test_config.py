@@ -70,3 +70,30 @@ def test_check_config_accepts_the_default_and_rejects_unknown_plugins(tmp_path: 
     assert result.code == 2
     assert result.stderr.count("\n") == 1
     assert "no p2p.rankers plugin named 'clipp'" in result.stderr
+
+
+def test_every_problem_is_kept_in_one_line():
+    with pytest.raises(ConfigError) as caught:
+        load_config(REPO / "tests" / "data" / "fuzz_configs" / "several_problems.yaml")
+    message = str(caught.value)
+    assert "\n" not in message
+    for key in ("run.seed:", "run.heads:", "run.seeed: unknown key", "ranker:"):
+        assert key in message
+
+
+def test_a_bad_override_is_blamed_on_its_layer_not_the_file(tmp_path):
+    path = tmp_path / "c.yaml"
+    path.write_text("run: {seed: 1}\ninventory: 3\n")
+    with pytest.raises(ConfigError) as caught:
+        load_config(path, environ={"P2P__RUN__SEED": "-3"}, overrides=["run.heads=0"])
+    message = str(caught.value)
+    assert "environment P2P__RUN__SEED: run.seed: Input should be greater than" in message
+    assert "--set run.heads=0: run.heads: Input should be greater than" in message
+    assert f"{path}: inventory:" in message
+    assert f"{path}: run.seed" not in message
+
+
+def test_an_override_may_not_hold_what_a_file_may_not():
+    with pytest.raises(ConfigError, match=r"^--set run.seed=!!binary aGk=: the tag !!binary"):
+        build_config(overrides=["run.seed=!!binary aGk="])
+    assert build_config(overrides=["run.out_dir=2024-01-01"]).run.out_dir == "2024-01-01"

@@ -1,0 +1,2 @@
+run:
+  seed: .nan

@@ -1,0 +1,2 @@
+run:
+  "seed\nheads": 3

@@ -1,0 +1,2 @@
+run:
+  seed: !!python/object/apply:os.system ["touch /tmp/p2p-pwned"]

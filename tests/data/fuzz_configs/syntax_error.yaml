@@ -1,0 +1,3 @@
+run:
+  seed: [1,
+  heads: 2
