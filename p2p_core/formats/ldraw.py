@@ -6,20 +6,27 @@ origin is the centre of the top face of the body; our ``(x, y, z)`` is LDraw ``(
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from p2p_core.bricks import DEFAULT_INVENTORY, Brick, BrickDesign, Inventory
 from p2p_core.errors import FormatError
+from p2p_core.formats.limits import MAX_BRICKS, MAX_SUBFILE_DEPTH, make_brick, too_many_bricks
 
 LDU_PER_STUD = 20.0
 LDU_PER_LAYER = 24.0
 GRID_TOLERANCE_LDU = 0.5
 ROTATION_TOLERANCE = 0.01
 MAIN_COLOR = 16  # "the colour of the including model": our bricks with no colour
+# Direct colours are 0x2RRGGBB (0x3RRGGBB in old files); nothing valid is larger.
+MAX_COLOR = 0x3FFFFFF
+# A number in an editor's file has a few dozen characters at most; a longer one is junk
+# that would only cost time to convert.
+MAX_NUMBER_CHARS = 64
 
 Matrix = npt.NDArray[np.float64]
 
@@ -62,11 +69,18 @@ def _parse_type1(tokens: list[str], number: int, source: str) -> tuple[int, Matr
         raise FormatError(
             f"type-1 line needs 15 fields, found {len(tokens)}", file=source, line=number
         )
+    color_token = tokens[1]
+    if len(color_token) > MAX_NUMBER_CHARS or any(len(t) > MAX_NUMBER_CHARS for t in tokens[2:14]):
+        raise FormatError(f"type-1 line has a number longer than {MAX_NUMBER_CHARS} characters",
+                          file=source, line=number)
     try:
-        color = int(tokens[1], 0) if not tokens[1].startswith("#") else MAIN_COLOR
+        color = int(color_token, 0) if not color_token.startswith("#") else MAIN_COLOR
         values = [float(t) for t in tokens[2:14]]
     except ValueError:
         raise FormatError("type-1 line has a non-numeric field", file=source, line=number) from None
+    if not 0 <= color <= MAX_COLOR:
+        raise FormatError(f"colour {color} is not an LDraw colour code (0 to {MAX_COLOR:#x})",
+                          file=source, line=number)
     if not all(np.isfinite(values)):
         raise FormatError("type-1 line has a non-finite number", file=source, line=number)
     position = np.array(values[0:3])
@@ -75,37 +89,119 @@ def _parse_type1(tokens: list[str], number: int, source: str) -> tuple[int, Matr
     return color, rotation, position, part
 
 
-def _flatten(
-    blocks: dict[str, list[tuple[int, str]]],
-    name: str,
-    rotation: Matrix,
-    position: Matrix,
-    color: int,
-    source: str,
-    stack: tuple[str, ...],
-) -> Iterable[PlacedPart]:
-    for number, line in blocks[name]:
+@dataclass(frozen=True)
+class _Reference:
+    """One type-1 line of a block: a part, or another block of the same file."""
+
+    part: str
+    color: int
+    rotation: Matrix
+    position: Matrix
+    line: int
+
+
+class _Blocks:
+    """The blocks of a file, each parsed once, on first use (unused blocks are not read)."""
+
+    def __init__(self, blocks: dict[str, list[tuple[int, str]]], source: str):
+        self._raw = blocks
+        self._parsed: dict[str, list[_Reference]] = {}
+        self.source = source
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._raw
+
+    def references(self, name: str) -> list[_Reference]:
+        if name not in self._parsed:
+            self._parsed[name] = [self._reference(number, line)
+                                  for number, line in self._raw[name]
+                                  if line.split() and line.split()[0] != "0"]
+        return self._parsed[name]
+
+    def _reference(self, number: int, line: str) -> _Reference:
         tokens = line.split()
-        if not tokens or tokens[0] == "0":
-            continue
         if tokens[0] in {"2", "3", "4", "5"}:
-            raise FormatError(
-                f"line type {tokens[0]} (raw geometry) is not a brick", file=source, line=number
-            )
+            raise FormatError(f"line type {tokens[0]} (raw geometry) is not a brick",
+                              file=self.source, line=number)
         if tokens[0] != "1":
-            raise FormatError(f"unknown LDraw line type {tokens[0][:10]!r}", file=source,
+            raise FormatError(f"unknown LDraw line type {tokens[0][:10]!r}", file=self.source,
                               line=number)
-        child_color, child_rot, child_pos, part = _parse_type1(tokens, number, source)
-        child_color = color if child_color == MAIN_COLOR else child_color
-        world_rot = rotation @ child_rot
-        world_pos = rotation @ child_pos + position
-        if part in blocks:
-            if part in stack:
-                raise FormatError(f"sub-file {part!r} includes itself", file=source, line=number)
-            yield from _flatten(blocks, part, world_rot, world_pos, child_color, source,
-                                (*stack, part))
+        color, rotation, position, part = _parse_type1(tokens, number, self.source)
+        return _Reference(part, color, rotation, position, number)
+
+
+def _count_bricks(blocks: _Blocks, main: str, max_bricks: int) -> None:
+    """Refuse a file whose sub-files nest too deep, include themselves, or expand to more
+    than ``max_bricks`` bricks, before expanding anything.
+
+    Each block's brick count is found once (depth first, with an explicit stack) and reused
+    wherever the block is included again, so a file whose 41 sub-files each include the next
+    twice (2^40 bricks) is refused after 82 lines, not after expanding them.
+    """
+    source = blocks.source
+    counts: dict[str, int] = {}
+    frames: list[list[Any]] = [[main, 0, 0]]  # block, next reference, bricks so far
+    on_path = {main}
+    while frames:
+        frame = frames[-1]
+        name, index, total = frame
+        references = blocks.references(name)
+        if index == len(references):
+            frames.pop()
+            on_path.discard(name)
+            counts[name] = total
+            if frames:
+                parent = frames[-1]
+                parent[2] += total
+                _check_total(parent[2], max_bricks, source,
+                             blocks.references(parent[0])[parent[1] - 1].line)
+            continue
+        reference = references[index]
+        frame[1] = index + 1
+        part = reference.part
+        if part not in blocks:
+            frame[2] += 1
+        elif part in counts:
+            frame[2] += counts[part]
+        elif part in on_path:
+            raise FormatError(f"sub-file {part!r} includes itself", file=source,
+                              line=reference.line)
+        elif len(frames) >= MAX_SUBFILE_DEPTH:
+            raise FormatError(f"sub-files nest deeper than {MAX_SUBFILE_DEPTH} levels",
+                              file=source, line=reference.line)
         else:
-            yield PlacedPart(part, child_color, world_rot, world_pos, number)
+            frames.append([part, 0, 0])
+            on_path.add(part)
+            continue
+        _check_total(frame[2], max_bricks, source, reference.line)
+
+
+def _check_total(total: int, max_bricks: int, source: str, line: int) -> None:
+    if total > max_bricks:
+        raise too_many_bricks(max_bricks, source=source, line=line)
+
+
+def _flatten(blocks: _Blocks, main: str) -> list[PlacedPart]:
+    """Every part of the main block with its sub-files expanded, in file order (an explicit
+    stack: the nesting is bounded by :func:`_count_bricks`, which has run)."""
+    placed: list[PlacedPart] = []
+    frames = [(iter(blocks.references(main)), np.eye(3), np.zeros(3), MAIN_COLOR)]
+    while frames:
+        references, rotation, position, color = frames[-1]
+        reference = next(references, None)
+        if reference is None:
+            frames.pop()
+            continue
+        child_color = color if reference.color == MAIN_COLOR else reference.color
+        world_rot = rotation @ reference.rotation
+        world_pos = rotation @ reference.position + position
+        if reference.part in blocks:
+            frames.append((iter(blocks.references(reference.part)), world_rot, world_pos,
+                           child_color))
+        else:
+            placed.append(PlacedPart(reference.part, child_color, world_rot, world_pos,
+                                     reference.line))
+    return placed
 
 
 def _footprint_axes(rotation: Matrix, line: int, source: str) -> bool:
@@ -126,12 +222,15 @@ def _footprint_axes(rotation: Matrix, line: int, source: str) -> bool:
 
 
 def parse_ldraw(
-    text: str, *, source: str = "<input>", inventory: Inventory = DEFAULT_INVENTORY
+    text: str, *, source: str = "<input>", inventory: Inventory = DEFAULT_INVENTORY,
+    max_bricks: int = MAX_BRICKS,
 ) -> BrickDesign:
-    main, blocks = _split_files(text)
+    main, raw_blocks = _split_files(text)
     if not main:
         raise FormatError("no LDraw lines", file=source)
-    placed = list(_flatten(blocks, main, np.eye(3), np.zeros(3), MAIN_COLOR, source, (main,)))
+    blocks = _Blocks(raw_blocks, source)
+    _count_bricks(blocks, main, max_bricks)
+    placed = _flatten(blocks, main)
     if not placed:
         raise FormatError("no bricks (no type-1 lines)", file=source)
     rows = [_grid_brick(p, inventory, source) for p in placed]
@@ -140,19 +239,18 @@ def parse_ldraw(
     min_y = min(row[2] for row in rows)
     shift_x, shift_y = max(0, -min_x), max(0, -min_y)
     bricks = []
-    for (footprint, x, y, origin_y, color, line), part in zip(rows, placed, strict=True):
+    for index, ((footprint, x, y, origin_y, color, line), part) in enumerate(
+            zip(rows, placed, strict=True)):
         layer = (lowest - origin_y) / LDU_PER_LAYER
         if abs(layer - round(layer)) * LDU_PER_LAYER > GRID_TOLERANCE_LDU:
             raise FormatError(
                 f"part {part.part} is off the layer grid (plates are not supported)",
                 file=source, line=line,
             )
-        bricks.append(
-            Brick(
-                h=footprint[0], w=footprint[1], x=x + shift_x, y=y + shift_y, z=round(layer),
-                color=None if color == MAIN_COLOR else color,
-            )
-        )
+        fields = {"h": footprint[0], "w": footprint[1], "x": x + shift_x, "y": y + shift_y,
+                  "z": round(layer), "color": None if color == MAIN_COLOR else color}
+        bricks.append(make_brick(fields, label=f"brick {index} ({part.part})", source=source,
+                                 line=line))
     meta = {"ldraw_shift_studs": [shift_x, shift_y]} if shift_x or shift_y else {}
     return BrickDesign(bricks=tuple(bricks), meta=meta)
 

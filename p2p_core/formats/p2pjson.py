@@ -11,32 +11,37 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from p2p_core.bounded import loads_json
 from p2p_core.bricks import Brick, BrickDesign
 from p2p_core.errors import FormatError, SchemaVersionError
+from p2p_core.formats.limits import MAX_BRICKS, make_brick, too_many_bricks
 
 TOP_LEVEL_KEYS = {"kind", "schema_version", "bricks", "world", "source", "license", "meta"}
 
 
-def parse_json(text: str, *, source: str = "<input>") -> BrickDesign:
-    try:
-        raw = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise FormatError(f"not valid JSON ({exc.msg})", file=source, line=exc.lineno) from None
+def parse_json(
+    text: str, *, source: str = "<input>", max_bricks: int = MAX_BRICKS
+) -> BrickDesign:
+    """A design from p2p JSON text, within the bounds of :mod:`p2p_core.bounded` (nesting,
+    numbers, text) and ``max_bricks``."""
+    raw = loads_json(text, source=source)
     if not isinstance(raw, dict) or "bricks" not in raw:
         raise FormatError('expected a JSON object with a "bricks" list', file=source)
     unknown = sorted(set(raw) - TOP_LEVEL_KEYS)
     if unknown:
         raise FormatError(f"unknown top-level key {unknown[0]!r}", file=source)
     if raw.get("kind", "BrickDesign") != "BrickDesign":
-        raise FormatError(f"this file holds a {raw['kind']!r}, not a design", file=source)
+        raise FormatError(f"this file holds a {_short(raw['kind'])}, not a design", file=source)
     if raw.get("schema_version", BrickDesign.SCHEMA_VERSION) != BrickDesign.SCHEMA_VERSION:
         raise SchemaVersionError(
-            f"{source}: design schema version {raw['schema_version']} is not readable by this "
-            f"p2p (it reads version {BrickDesign.SCHEMA_VERSION})"
+            f"{source}: design schema version {_short(raw['schema_version'])} is not readable "
+            f"by this p2p (it reads version {BrickDesign.SCHEMA_VERSION})"
         )
     bricks_raw = raw["bricks"]
     if not isinstance(bricks_raw, list):
         raise FormatError('"bricks" must be a list', file=source)
+    if len(bricks_raw) > max_bricks:
+        raise too_many_bricks(max_bricks, source=source)
     bricks = tuple(_brick(item, index, source) for index, item in enumerate(bricks_raw))
     try:
         return BrickDesign(
@@ -55,12 +60,12 @@ def parse_json(text: str, *, source: str = "<input>") -> BrickDesign:
 def _brick(item: Any, index: int, source: str) -> Brick:
     if not isinstance(item, dict):
         raise FormatError(f"brick {index}: expected an object like {{\"h\":2,...}}", file=source)
-    try:
-        return Brick.model_validate(item, strict=True)
-    except ValidationError as exc:
-        first = exc.errors()[0]
-        field = ".".join(str(p) for p in first["loc"])
-        raise FormatError(f"brick {index}: {field}: {first['msg']}", file=source) from None
+    return make_brick(item, label=f"brick {index}", source=source)
+
+
+def _short(value: Any) -> str:
+    """A value of the file shown in a message: one short line whatever the file holds."""
+    return repr(value)[:60]
 
 
 def format_json(design: BrickDesign) -> str:

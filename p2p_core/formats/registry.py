@@ -1,4 +1,4 @@
-"""Choosing a format by file extension; reading files safely (size, binary, empty)."""
+"""Choosing a format by file extension; reading files safely (kind, size, binary, empty)."""
 
 from __future__ import annotations
 
@@ -7,15 +7,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from p2p_core.atomic import write_text_atomic
+from p2p_core.bounded import read_regular_file
 from p2p_core.bricks import DEFAULT_INVENTORY, BrickDesign, Inventory, WorldSize
 from p2p_core.errors import FormatError
 from p2p_core.formats.bricklink import format_bricklink_xml
 from p2p_core.formats.ldraw import format_ldraw, parse_ldraw
+from p2p_core.formats.limits import MAX_BRICKS, MAX_FILE_BYTES
 from p2p_core.formats.p2pjson import format_json, parse_json
 from p2p_core.formats.text import LineProblem, parse_text
 from p2p_core.validation import validate_design
 
-MAX_FILE_BYTES = 16 * 1024 * 1024
 INPUT_SUFFIXES = (".txt", ".ldr", ".mpd", ".json")
 OUTPUT_SUFFIXES = (".txt", ".ldr", ".mpd", ".json", ".xml")
 
@@ -28,19 +29,10 @@ class LoadedDesign:
 
 
 def read_design_file(path: Path) -> str:
-    """The file's text, refusing missing, huge, binary and empty files with one clear line."""
+    """The file's text, refusing missing, huge, binary and empty files and anything that is
+    not a regular file (a FIFO, a device) with one clear line."""
     name = str(path)
-    if not path.exists():
-        raise FormatError("no such file", file=name)
-    if path.is_dir():
-        raise FormatError("is a folder, not a design file", file=name)
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        raise FormatError(
-            f"file is {size / 1e6:.0f} MB, over the {MAX_FILE_BYTES // (1024 * 1024)} MiB limit",
-            file=name,
-        )
-    data = path.read_bytes()
+    data = read_regular_file(path, MAX_FILE_BYTES)
     if b"\x00" in data[:65536]:
         raise FormatError("binary file, not a design", file=name)
     try:
@@ -59,15 +51,19 @@ def parse_design_text(
     source: str = "<input>",
     inventory: Inventory = DEFAULT_INVENTORY,
     lenient: bool = False,
+    max_bricks: int = MAX_BRICKS,
 ) -> LoadedDesign:
+    """Parse ``text`` by the format ``suffix`` names, with at most ``max_bricks`` bricks
+    (counted while LDraw sub-files are expanded, so the bound also bounds the work)."""
     suffix = suffix.lower()
     problems: list[LineProblem] = []
     if suffix == ".txt":
-        design, problems = parse_text(text, source=source, inventory=inventory, lenient=lenient)
+        design, problems = parse_text(text, source=source, inventory=inventory, lenient=lenient,
+                                      max_bricks=max_bricks)
     elif suffix in (".ldr", ".mpd"):
-        design = parse_ldraw(text, source=source, inventory=inventory)
+        design = parse_ldraw(text, source=source, inventory=inventory, max_bricks=max_bricks)
     elif suffix == ".json":
-        design = parse_json(text, source=source)
+        design = parse_json(text, source=source, max_bricks=max_bricks)
     else:
         raise FormatError(
             f"unknown design format {suffix or '(no extension)'!r}; "
@@ -83,8 +79,10 @@ def load_design(
     inventory: Inventory = DEFAULT_INVENTORY,
     world: WorldSize | None = None,
     lenient: bool = False,
+    max_bricks: int = MAX_BRICKS,
 ) -> LoadedDesign:
-    """Read, parse and validate a design file of any supported format."""
+    """Read, parse and validate a design file of any supported format, within the limits of
+    :mod:`p2p_core.formats.limits` and :mod:`p2p_core.bounded`."""
     path = Path(path)
     if path.suffix.lower() not in INPUT_SUFFIXES:
         raise FormatError(
@@ -94,7 +92,8 @@ def load_design(
         )
     text = read_design_file(path)
     loaded = parse_design_text(
-        text, path.suffix, source=str(path), inventory=inventory, lenient=lenient
+        text, path.suffix, source=str(path), inventory=inventory, lenient=lenient,
+        max_bricks=max_bricks,
     )
     if not loaded.design.bricks:
         raise FormatError("no bricks in the file", file=str(path))

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from p2p_core.bricks import DEFAULT_INVENTORY, MAX_COORD, Brick, BrickDesign, Inventory
 from p2p_core.errors import FormatError
+from p2p_core.formats.limits import MAX_BRICKS, too_many_bricks
 
 _NUM = r"\s*(\d{1,5})\s*"
 BRICK_LINE = re.compile(rf"^\s*(\d{{1,4}})\s*x\s*(\d{{1,4}})\s*\({_NUM},{_NUM},{_NUM}\)\s*$")
@@ -42,11 +43,13 @@ def parse_text(
     source: str = "<input>",
     inventory: Inventory = DEFAULT_INVENTORY,
     lenient: bool = False,
+    max_bricks: int = MAX_BRICKS,
 ) -> tuple[BrickDesign, list[LineProblem]]:
     """Parse BrickGPT text. Blank lines and ``#`` comments are skipped.
 
     Strict (default): the first bad line raises :class:`FormatError`. Lenient: good lines are
-    kept and the bad ones returned, by line number.
+    kept and the bad ones returned, by line number. More than ``max_bricks`` bricks is an
+    error in both.
     """
     bricks: list[Brick] = []
     problems: list[LineProblem] = []
@@ -54,6 +57,8 @@ def parse_text(
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
             continue
+        if len(bricks) == max_bricks and BRICK_LINE.match(stripped):
+            raise too_many_bricks(max_bricks, source=source, line=number)
         try:
             bricks.append(parse_brick_line(stripped, inventory))
         except ValueError as exc:
