@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any, ClassVar, Self
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from p2p_core.bounded import loads_json, read_regular_file
 from p2p_core.errors import FormatError, SchemaVersionError
 from p2p_core.pydantic_errors import describe
+
+# A motion plan of a large design is tens of MB; the bound only stops an endless read (a
+# file symlinked to /dev/zero) and a file that could never fit in memory.
+MAX_ARTIFACT_BYTES = 1024 * 1024 * 1024
 
 
 class Artifact(BaseModel):
@@ -26,11 +30,8 @@ class Artifact(BaseModel):
 
     @classmethod
     def from_json_text(cls, text: str, *, source: str = "<input>") -> Self:
-        try:
-            raw = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise FormatError(f"not JSON ({exc.msg})", file=source, line=exc.lineno) from None
-        return cls.from_dict(raw, source=source)
+        # nesting, integer digits, finite numbers and text bounded as for design files
+        return cls.from_dict(loads_json(text, source=source), source=source)
 
     @classmethod
     def from_dict(cls, raw: Any, *, source: str = "<input>") -> Self:
@@ -39,7 +40,7 @@ class Artifact(BaseModel):
         kind = raw.get("kind", cls.model_fields["kind"].default)
         if kind != cls.model_fields["kind"].default:
             raise FormatError(
-                f"this file holds a {kind!r}, not a {cls.__name__}", file=source
+                f"this file holds a {repr(kind)[:60]}, not a {cls.__name__}", file=source
             )
         version = raw.get("schema_version", cls.SCHEMA_VERSION)
         if version != cls.SCHEMA_VERSION:
@@ -55,10 +56,11 @@ class Artifact(BaseModel):
     @classmethod
     def load(cls, path: str | Path) -> Self:
         path = Path(path)
+        data = read_regular_file(path, MAX_ARTIFACT_BYTES)  # a FIFO or device is refused
         try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise FormatError(f"cannot read ({exc.__class__.__name__})", file=str(path)) from None
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise FormatError(f"not UTF-8 text (byte {exc.start})", file=str(path)) from None
         return cls.from_json_text(text, source=str(path))
 
     def to_json_text(self) -> str:

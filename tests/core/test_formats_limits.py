@@ -121,3 +121,15 @@ def test_a_lone_surrogate_never_reaches_a_file_we_write(tmp_path: Path) -> None:
     assert load_design(good).design.source == "a chair é"  # real non-ASCII text is kept
     with pytest.raises(FormatError, match="lone surrogate"):
         load_design(CORPUS_DIR / "lone_surrogate_source.json")
+
+
+def test_artifact_files_get_the_same_bounds(tmp_path: Path) -> None:
+    """``--sequence FILE``, ``p2p simulate PLAN`` and the web app read artifacts the same way."""
+    fifo = tmp_path / "seq.json"
+    os.mkfifo(fifo)
+    with pytest.raises(FormatError, match=r"seq\.json: is a named pipe"):
+        BrickDesign.load(fifo)
+    deep = tmp_path / "design.json"
+    deep.write_text(deep_json(100_000))
+    with pytest.raises(FormatError, match=r"design\.json:2: nested deeper than 64 levels"):
+        BrickDesign.load(deep)
