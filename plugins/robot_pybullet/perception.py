@@ -49,6 +49,8 @@ def _cube_rotations() -> list[Array]:
 
 
 _RELABEL = _cube_rotations()
+_RELABEL_STACK = np.stack(_RELABEL)
+_RELABEL_ABS = np.abs(_RELABEL_STACK)
 PERCEPTION_SKILLS = ("detect_pick", "detect_place", "detect_anomaly", "detect_error")
 
 
@@ -89,13 +91,15 @@ def pose_difference(actual: Array, wanted: Array, actual_size: Sizes = None,
     position = float(np.linalg.norm(actual[:3, 3] - wanted[:3, 3]))
     size_a = np.asarray(actual_size if actual_size is not None else (1.0, 2.0, 3.0))
     size_w = np.asarray(wanted_size if wanted_size is not None else size_a)
-    best = np.pi
-    for relabel in _RELABEL:
-        if np.max(np.abs(np.abs(relabel) @ size_a - size_w)) > SIZE_MATCH_M:
-            continue
-        relative = (actual[:3, :3] @ relabel.T).T @ wanted[:3, :3]
-        best = min(best, float(np.arccos(np.clip((np.trace(relative) - 1.0) / 2.0, -1, 1))))
-    return position, best
+    # all 24 relabellings at once (the twin asks this tens of thousands of times a run):
+    # trace(R_k A^T W) for each relabelling R_k whose sizes match
+    fits = np.abs(_RELABEL_ABS @ size_a - size_w).max(axis=1) <= SIZE_MATCH_M
+    if not fits.any():
+        return position, float(np.pi)
+    turn = actual[:3, :3].T @ wanted[:3, :3]
+    traces = np.einsum("kij,ji->k", _RELABEL_STACK[fits], turn)
+    angles = np.arccos(np.clip((traces - 1.0) / 2.0, -1.0, 1.0))
+    return position, float(min(np.pi, angles.min()))
 
 
 def as_box(wanted: Array, wanted_size: Sequence[float], size: Sequence[float]) -> Array:
