@@ -14,8 +14,11 @@ Routes (JSON unless said otherwise; every error is ``{"error": "one line"}``):
 | ``GET /api/runs/{id}/files/{name}`` | a file of the run by name (``?download=1`` to save) |
 
 Limits: 400 bad input (too long a prompt, a malformed or unsupported upload, an unknown
-preset), 404 unknown run or file, 413 body over the cap, 415 not JSON, 429 every run slot
-taken ("busy"). Run ids are made by the server and checked on every request.
+preset, an upload that takes too long to parse, a Host header not answered), 404 unknown run
+or file, 405 wrong method, 413 body over the cap, 415 not JSON, 429 every run slot taken
+("busy"); a bug is a JSON 500, never a plain-text page. Run ids are made by the server and
+checked on every request. Uploads are parsed in a worker thread with a time bound, so one
+hostile file never holds the event loop (the readers bound its work, so the thread ends).
 """
 
 from __future__ import annotations
@@ -28,13 +31,14 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any, TypeVar
 
+import anyio
+import anyio.to_thread
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
-from starlette.middleware.trustedhost import TrustedHostMiddleware
 
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig, build_config
@@ -42,6 +46,7 @@ from p2p_core.errors import InputError
 from p2p_core.formats import save_design
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.validation import validate_design
+from p2p_flows.web.hosts import JsonTrustedHost
 from p2p_flows.web.jobs import Busy, JobManager
 from p2p_flows.web.pipelines import Pipelines, PrefectPipelines, run_job
 from p2p_flows.web.presets import Presets
@@ -52,6 +57,7 @@ from p2p_flows.web.uploads import TooLarge, parse_upload, read_body
 from p2p_flows.web.views import load_summary, run_files, run_view
 
 B = TypeVar("B", bound=BaseModel)
+T = TypeVar("T")
 STATIC = Path(str(files("p2p_flows.web").joinpath("static")))
 INPUT_DESIGN = "input.json"
 RETRY_AFTER_S = 15
@@ -99,11 +105,24 @@ class Server:
             raise _NotJson()
         raw = await read_body(request, self.settings.max_body_bytes)
         try:
+            # pydantic's JSON parser also refuses lone surrogates ("\ud800"): no text
             return model.model_validate_json(raw)
         except ValidationError as exc:
             first = exc.errors()[0]
             where = ".".join(str(p) for p in first["loc"]) or "body"
             raise InputError(f"malformed request: {where}: {first['msg']}") from None
+
+    async def off_loop(self, work: Callable[[], T]) -> T:
+        """``work()`` in a worker thread within the upload time bound. Past the bound the
+        request is answered and the thread is left to finish alone: the readers bound its
+        work, and the event loop never waits for it."""
+        limit = self.settings.upload_parse_timeout_s
+        try:
+            with anyio.fail_after(limit):
+                return await anyio.to_thread.run_sync(work, abandon_on_cancel=True)
+        except TimeoutError:
+            raise InputError(f"upload: reading the design took over {limit:g} s, the most "
+                             "this server spends on one; send a smaller design") from None
 
     def start(self, label: str, record: WebRun, config: P2PConfig, *,
               prepare: Callable[[Path], object], flow: Callable[[Path], None],
@@ -128,7 +147,9 @@ class _NotJson(InputError):
 
 
 def _error(status: int, message: str, headers: dict[str, str] | None = None) -> JSONResponse:
-    return JSONResponse({"error": message}, status_code=status, headers=headers)
+    # a message may quote the input, lone surrogates and all: it must still encode as UTF-8
+    text = message.encode("utf-8", "backslashreplace").decode("utf-8")
+    return JSONResponse({"error": text}, status_code=status, headers=headers)
 
 
 def _install_errors(app: FastAPI) -> None:
@@ -152,6 +173,11 @@ def _install_errors(app: FastAPI) -> None:
     @app.exception_handler(StarletteHTTPException)
     async def http_error(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         return _error(exc.status_code, str(exc.detail))
+
+    @app.exception_handler(Exception)
+    async def bug(request: Request, exc: Exception) -> JSONResponse:
+        # a bug, not the input's fault: still JSON, and no traceback in the answer
+        return _error(500, f"internal error: {exc.__class__.__name__} (see the server log)")
 
 
 def _install_headers(app: FastAPI) -> None:
@@ -182,7 +208,7 @@ def create_app(settings: WebSettings, pipelines: Pipelines | None = None) -> Fas
     _install_errors(app)
     _install_headers(app)
     if "*" not in settings.allowed_hosts:
-        app.add_middleware(TrustedHostMiddleware, allowed_hosts=list(settings.allowed_hosts))
+        app.add_middleware(JsonTrustedHost, allowed_hosts=settings.allowed_hosts)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     _install_pages(app, server)
     _install_starts(app, server)
@@ -220,11 +246,16 @@ def _install_starts(app: FastAPI, server: Server) -> None:
     @app.post("/api/designs", status_code=202)
     async def start_upload(request: Request) -> dict[str, str]:
         body = await server.body(request, UploadRequest)
-        preset, config = server.presets.load(body.preset)
         s = server.settings
-        design, fmt = parse_upload(body.filename, body.content, limit=s.max_upload_bytes,
-                                   max_bricks=s.max_upload_bricks, inventory=config.inventory,
-                                   world=None)
+
+        def read() -> tuple[str, P2PConfig, BrickDesign, str]:
+            preset, config = server.presets.load(body.preset)
+            design, fmt = parse_upload(body.filename, body.content, limit=s.max_upload_bytes,
+                                       max_bricks=s.max_upload_bricks,
+                                       inventory=config.inventory, world=None)
+            return preset, config, design, fmt
+
+        preset, config, design, fmt = await server.off_loop(read)
         record = WebRun(kind="design", preset=preset, upload_format=fmt,
                         config=config.model_dump(mode="json"))
         return {"run_id": _start_design(server, "upload", record, config, design,

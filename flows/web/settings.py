@@ -20,6 +20,9 @@ class WebSettings(BaseModel):
                                   description="largest design file a user may upload")
     max_upload_bricks: int = Field(default=2_000, ge=1,
                                    description="largest uploaded design, in bricks")
+    upload_parse_timeout_s: float = Field(
+        default=20.0, gt=0, le=600,
+        description="longest an upload may take to parse (in a worker thread); then 400")
     max_active_runs: int = Field(default=2, ge=1, le=64,
                                  description="runs at once; more get HTTP 429 'busy'")
     allowed_hosts: tuple[str, ...] = Field(

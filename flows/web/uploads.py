@@ -3,7 +3,9 @@
 An upload is JSON ``{"filename": ..., "content": ...}``: the browser reads the file and
 sends its text. The file name only picks the parser by its extension; it is never part of a
 path. The design is checked like any loaded file and then written by the server under a
-name of its own (``upload.json`` in the new run folder).
+name of its own (``upload.json`` in the new run folder). The readers' bounds hold
+(``docs/core.md``, limits of the readers), with the server's own brick limit counted while
+LDraw sub-files expand, so the work one upload costs is bounded.
 """
 
 from __future__ import annotations
@@ -36,6 +38,18 @@ async def read_body(request: Request, limit: int) -> bytes:
     return b"".join(chunks)
 
 
+def check_text(value: str, what: str) -> None:
+    """Refuse a string holding a lone surrogate (a JSON escape like ``"\\ud800"``): it is no
+    text, and would fail later, when written as UTF-8."""
+    if value.isascii():
+        return
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        raise InputError(f"{what}: not text (a lone surrogate at character {exc.start})") \
+            from None
+
+
 def upload_suffix(filename: str) -> str:
     """The extension that picks the parser; anything else is refused."""
     name = PurePosixPath(filename.replace("\\", "/")).name
@@ -53,18 +67,18 @@ def parse_upload(
 ) -> tuple[BrickDesign, str]:
     """The uploaded design (checked) and its format; every problem an InputError."""
     suffix = upload_suffix(filename)
-    if len(content.encode("utf-8")) > limit:
+    if len(content.encode("utf-8", "surrogatepass")) > limit:
         raise TooLarge(f"upload: the file is over the limit of {limit} bytes")
-    if "\x00" in content:
-        raise FormatError("binary file, not a design", file=f"upload{suffix}")
-    if not content.strip():
-        raise FormatError("empty file: no bricks", file=f"upload{suffix}")
     source = f"upload{suffix}"
-    design = parse_design_text(content, suffix, source=source, inventory=inventory).design
+    check_text(content, source)
+    if "\x00" in content:
+        raise FormatError("binary file, not a design", file=source)
+    if not content.strip():
+        raise FormatError("empty file: no bricks", file=source)
+    # the brick limit is counted while parsing (an .mpd may describe 2^40 bricks in 4 KB)
+    design = parse_design_text(content, suffix, source=source, inventory=inventory,
+                               max_bricks=max_bricks).design
     if not design.bricks:
         raise FormatError("no bricks in the file", file=source)
-    if len(design.bricks) > max_bricks:
-        raise InputError(f"upload: {len(design.bricks)} bricks is over this server's limit of "
-                         f"{max_bricks}")
     validate_design(design, inventory, world, source=source)
     return design, suffix.lstrip(".")
