@@ -9,6 +9,8 @@ import traceback
 from collections.abc import Sequence
 
 from p2p_core.errors import InputError, P2PError
+from p2p_core.pydantic_errors import one_line
+from p2p_flows.cli.arguments import OneLineParser
 from p2p_flows.cli.output import stdout_for_json_only
 
 COMMANDS = (
@@ -35,7 +37,7 @@ COMMANDS = (
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="p2p", description="Prompt-to-Product: from a sentence to a brick assembly."
     )
     parser.add_argument("--verbose", action="store_true", help="show tracebacks on errors")
@@ -53,7 +55,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     verbose = "--verbose" in argv
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse already printed its one-line usage error
+    except SystemExit as exc:  # argparse already printed its one line (or --help)
         return int(exc.code or 0)
     try:
         with stdout_for_json_only(bool(getattr(args, "json", False))):
@@ -61,12 +63,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InputError as exc:
         if verbose:
             traceback.print_exc()
-        print(f"p2p {args.command}: error: {exc}", file=sys.stderr)
+        print(f"p2p {args.command}: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except P2PError as exc:
         if verbose:
             traceback.print_exc()
-        print(f"p2p {args.command}: error: {exc}", file=sys.stderr)
+        print(f"p2p {args.command}: error: {one_line(str(exc))}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("p2p: interrupted", file=sys.stderr)
@@ -75,7 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if verbose:
             traceback.print_exc()
         print(
-            f"p2p {args.command}: internal error: {exc.__class__.__name__}: {exc} "
+            f"p2p {args.command}: internal error: {exc.__class__.__name__}: "
+            f"{one_line(str(exc))} "
             "(rerun with --verbose for the traceback)",
             file=sys.stderr,
         )

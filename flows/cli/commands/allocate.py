@@ -12,6 +12,7 @@ from p2p_core.artifacts import AssemblySequence, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.robotics.allocation import file_order_sequence
+from p2p_flows.cli.arguments import seconds
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.output import emit
 
@@ -30,7 +31,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     parser.add_argument("--cell", default=None,
                         help="cell YAML or name in configs/cells/ (default gp4_dual)")
-    parser.add_argument("--time-limit", type=float, default=None, metavar="S",
+    parser.add_argument("--time-limit", type=seconds, default=None, metavar="S",
                         help="MILP time limit in seconds")
     parser.add_argument("--out", type=Path, default=None, metavar="PLAN.json",
                         help="write the TaskPlan artifact here")

@@ -17,6 +17,7 @@ from p2p_core.errors import InputError, StageError
 from p2p_core.formats import save_design
 from p2p_core.generation.heads import HeadOutcome, HeadPlan, run_heads
 from p2p_core.generation.prompt import validate_prompt
+from p2p_flows.cli.arguments import int_in, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
 from p2p_flows.cli.output import emit
 
@@ -27,13 +28,15 @@ DEFAULT_STABILITY = "piqp"
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser("generate", help="stage 1 alone: K candidate designs for a prompt")
     parser.add_argument("prompt", help="what to build (for --generator mesh: a mesh file)")
-    parser.add_argument("--heads", type=int, default=None, help="parallel heads (default 8)")
-    parser.add_argument("--seed", type=int, default=None, help="run seed; head k uses seed+k")
+    parser.add_argument("--heads", type=int_in(1, 64), default=None,
+                        help="parallel heads, 1..64 (default 8)")
+    parser.add_argument("--seed", type=seed, default=None, help="run seed; head k uses seed+k")
     parser.add_argument("--strict", action="store_true",
                         help="an unknown object is an error instead of the nearest category")
     parser.add_argument("--generator", default=None, help="generator plugin (default procedural)")
     parser.add_argument("--stability", default=None, help="stability plugin (default piqp)")
-    parser.add_argument("--workers", type=int, default=None, help="parallel workers")
+    parser.add_argument("--workers", type=int_in(1, 256), default=None,
+                        help="parallel workers, 1..256 (default: the CPU cores)")
     parser.add_argument("--out", type=Path, required=True, help="folder for the candidates")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     add_config_arguments(parser)

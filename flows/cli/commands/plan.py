@@ -20,6 +20,7 @@ from p2p_core.artifacts.run import RunSummary
 from p2p_core.config import P2PConfig
 from p2p_core.errors import PluginNotFoundError
 from p2p_core.runs import RunFolder, new_run_dir
+from p2p_flows.cli.arguments import seed
 from p2p_flows.cli.common import (
     add_config_arguments,
     add_design_argument,
@@ -46,7 +47,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="folder for the artifacts (default: a new run folder)")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
-    parser.add_argument("--seed", type=int, default=None, metavar="S",
+    parser.add_argument("--seed", type=seed, default=None, metavar="S",
                         help="run seed (RRT-Connect and any randomised stage)")
     add_config_arguments(parser)
     parser.set_defaults(func=run)

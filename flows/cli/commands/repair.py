@@ -22,6 +22,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
 from p2p_core.formats import save_design
+from p2p_flows.cli.arguments import seed
 from p2p_flows.cli.commands.sequence import ldraw_steps
 from p2p_flows.cli.common import (
     add_config_arguments,
@@ -46,7 +47,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="where the buildable design goes (.json, .ldr, .mpd or .txt); "
                              "written only when buildable, never over FILE")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
-    parser.add_argument("--seed", type=int, default=None, metavar="S",
+    parser.add_argument("--seed", type=seed, default=None, metavar="S",
                         help="repair and search seed (default: run.seed)")
     parser.add_argument("--verbose", action="store_true", help="show tracebacks on errors")
     add_config_arguments(parser)

@@ -11,6 +11,7 @@ from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError
 from p2p_core.formats import save_design
+from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.output import emit
 
@@ -30,8 +31,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="the p2p.stability plugin: piqp (default) or highs")
     parser.add_argument("--sequencer", default=None, metavar="NAME",
                         help="the p2p.sequencers plugin (default: disassembly)")
-    parser.add_argument("--seed", type=int, default=None, help="search seed (default: run.seed)")
-    parser.add_argument("--time-budget", type=float, default=None, metavar="S",
+    parser.add_argument("--seed", type=seed, default=None, help="search seed (default: run.seed)")
+    parser.add_argument("--time-budget", type=seconds, default=None, metavar="S",
                         help="search time limit in seconds (default 60)")
     add_config_arguments(parser)
     parser.set_defaults(func=run)

@@ -7,25 +7,33 @@ import signal
 import sys
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from p2p_core.errors import InputError
+from p2p_core.pydantic_errors import describe
+from p2p_flows.cli.arguments import int_in
 from p2p_flows.environment import prefect_defaults
 from p2p_flows.web.settings import LOOPBACK_HOSTS
+
+# An upload is a design file, and no design file over 16 MiB is read.
+MAX_UPLOAD_BYTES = 16 * 1024 * 1024
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser("serve", help="the web interface (FastAPI)")
     parser.add_argument("--host", default="127.0.0.1",
                         help="address to bind (default 127.0.0.1: this machine only)")
-    parser.add_argument("--port", type=int, default=8000, help="port (default 8000)")
+    parser.add_argument("--port", type=int, default=8000, help="port, 1..65535 (default 8000)")
     parser.add_argument("--runs", type=Path, default=Path("runs"),
                         help="folder of run folders (default runs/)")
     parser.add_argument("--configs", type=Path, default=Path("configs"),
                         help="folder of config presets, *.yaml (default configs/)")
-    parser.add_argument("--max-runs", type=int, default=2,
-                        help="runs at once; more are answered 'busy' (default 2)")
-    parser.add_argument("--max-prompt", type=int, default=500, help="longest prompt, chars")
-    parser.add_argument("--max-upload", type=int, default=1_000_000,
-                        help="largest uploaded design file, bytes")
+    parser.add_argument("--max-runs", type=int_in(1, 64), default=2,
+                        help="runs at once, 1..64; more are answered 'busy' (default 2)")
+    parser.add_argument("--max-prompt", type=int_in(1, 100_000), default=500,
+                        help="longest prompt, 1..100000 chars (default 500)")
+    parser.add_argument("--max-upload", type=int_in(1_000, MAX_UPLOAD_BYTES), default=1_000_000,
+                        help="largest uploaded design file, 1000..16 MiB bytes (default 1 MB)")
     parser.set_defaults(func=run)
 
 
@@ -41,12 +49,15 @@ def run(args: argparse.Namespace) -> int:
     from p2p_flows.web.settings import WebSettings
 
     loopback = args.host in LOOPBACK_HOSTS
-    settings = WebSettings(
-        runs_dir=args.runs, configs_dir=args.configs if args.configs.is_dir() else None,
-        max_active_runs=args.max_runs, max_prompt_chars=args.max_prompt,
-        max_upload_bytes=args.max_upload,
-        allowed_hosts=LOOPBACK_HOSTS if loopback else ("*",),
-    )
+    try:
+        settings = WebSettings(
+            runs_dir=args.runs, configs_dir=args.configs if args.configs.is_dir() else None,
+            max_active_runs=args.max_runs, max_prompt_chars=args.max_prompt,
+            max_upload_bytes=args.max_upload,
+            allowed_hosts=LOOPBACK_HOSTS if loopback else ("*",),
+        )
+    except ValidationError as exc:  # the argument types hold the same bounds; a backstop
+        raise InputError(describe(exc, "settings")) from None
     if not loopback:
         print(f"p2p serve: warning: listening on {args.host}: anyone who can reach this "
               "machine can start runs (there is no login)", file=sys.stderr)

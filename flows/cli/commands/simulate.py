@@ -19,6 +19,7 @@ from p2p_core.artifacts import ExecutionReport, RunSummary
 from p2p_core.artifacts.execution import InjectionSpec
 from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
+from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
 from p2p_flows.cli.output import emit
 from p2p_flows.twin.plan_files import PlanFiles, read_plan
@@ -34,7 +35,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="write a video of the execution (.mp4 or .gif)")
     parser.add_argument("--inject", default=None, metavar="SPEC",
                         help="failures per placed brick, e.g. drop=0.1,offset=0.05,knock=0.05")
-    parser.add_argument("--seed", type=int, default=None, metavar="S",
+    parser.add_argument("--seed", type=seed, default=None, metavar="S",
                         help="seed of the failure injection (default: the config's run.seed)")
     parser.add_argument("--backend", default=None, metavar="NAME",
                         help="p2p.robots backend: pybullet (default) or trajectory-export")
@@ -43,7 +44,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--export", type=Path, default=None, metavar="FILE.json",
                         help="trajectory-export: the file to write (default: "
                              "trajectories.json in the plan folder)")
-    parser.add_argument("--frame-period", type=float, default=None, metavar="S",
+    parser.add_argument("--frame-period", type=seconds, default=None, metavar="S",
                         help="simulated seconds between video frames (default 0.1)")
     parser.add_argument("--frame-size", default=None, metavar="WxH",
                         help="video frame size in pixels (default 320x240)")

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
+
+from pydantic import ValidationError
 
 from p2p_core import registry
 from p2p_core.artifacts.stability import (
@@ -14,6 +17,7 @@ from p2p_core.artifacts.stability import (
 )
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError
+from p2p_core.pydantic_errors import describe, one_line
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.output import emit
 
@@ -67,6 +71,8 @@ def parse_load(value: str) -> VirtualLoad:
         mass = float(parts[3])
     except ValueError:
         raise InputError(f"--load {value!r}: {parts[3]!r} is not a mass in kg") from None
+    if not (math.isfinite(mass) and mass > 0):
+        raise InputError(f"--load {value!r}: the mass must be more than 0 kg (got {parts[3]})")
     h = w = 1
     if len(parts) == 5:
         size = parts[4].lower().split("x")
@@ -76,7 +82,7 @@ def parse_load(value: str) -> VirtualLoad:
     try:
         return VirtualLoad(x=x, y=y, z=z, mass_kg=mass, h=h, w=w)
     except ValueError as exc:
-        raise InputError(f"--load {value!r}: {_first_line(exc)}") from None
+        raise InputError(f"--load {value!r}: {_problem(exc)}") from None
 
 
 def _cell(value: str, flag: str) -> tuple[int, int, int]:
@@ -89,21 +95,28 @@ def _cell(value: str, flag: str) -> tuple[int, int, int]:
 
 def parse_request(args: argparse.Namespace) -> StabilityRequest:
     loads = [parse_load(v) for v in args.load]
-    try:
-        loads += [VirtualLoad.press(*_cell(v, "--press")) for v in args.press]
-        supports = []
-        for value in args.support:
-            x, y, z = _cell(value, "--support")
-            if z < 1:
-                raise InputError(f"--support {value!r}: the held brick must be on layer 1 or up")
+    for value in args.press:
+        try:
+            loads.append(VirtualLoad.press(*_cell(value, "--press")))
+        except ValueError as exc:
+            raise InputError(f"--press {value!r}: {_problem(exc)}") from None
+    supports = []
+    for value in args.support:
+        x, y, z = _cell(value, "--support")
+        if z < 1:
+            raise InputError(f"--support {value!r}: the held brick must be on layer 1 or up")
+        try:
             supports.append(SupportPillar.under(x, y, z))
-    except ValueError as exc:
-        raise InputError(f"{_first_line(exc)}") from None
+        except ValueError as exc:
+            raise InputError(f"--support {value!r}: {_problem(exc)}") from None
     return StabilityRequest(loads=tuple(loads), supports=tuple(supports))
 
 
-def _first_line(exc: Exception) -> str:
-    return str(exc).strip().splitlines()[-1] if str(exc).strip() else exc.__class__.__name__
+def _problem(exc: ValueError) -> str:
+    # A pydantic error's own text is several lines ending in a documentation link.
+    if isinstance(exc, ValidationError):
+        return describe(exc)
+    return one_line(str(exc).strip()) or exc.__class__.__name__
 
 
 def summary(report: StabilityReport, design: BrickDesign) -> dict[str, Any]:
