@@ -27,5 +27,8 @@ def prefect_defaults(
     # the ephemeral server logs harmless tracebacks when it stops with events in flight
     env.setdefault("PREFECT_SERVER_LOGGING_LEVEL", "CRITICAL")
     env.setdefault("PREFECT_RESULTS_PERSIST_BY_DEFAULT", "true")
+    # Nothing is pickled into a folder others may write: the stage tasks name their own JSON
+    # serializer (cache_serializer.py); flow results, which p2p never reads back, are JSON.
+    env.setdefault("PREFECT_RESULTS_DEFAULT_SERIALIZER", "json")
     env.setdefault("PREFECT_RESULTS_LOCAL_STORAGE_PATH", str(results_dir or data / "results"))
     Path(env["PREFECT_HOME"]).mkdir(parents=True, exist_ok=True)

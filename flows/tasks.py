@@ -2,7 +2,9 @@
 
 Cache keys come from the stage, the task's inputs (artifacts as JSON), the effective config
 and the code version, so a rerun with the same inputs reuses every finished stage, and a
-change of input, config or code recomputes it. Results are persisted (see environment.py).
+change of input, config or code recomputes it. Results are persisted as tagged JSON
+(cache_serializer.py), never pickle, and a stored entry is vetted before Prefect reads it
+(cache_index.py): a tampered one is a cache miss with a warning.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import json
 from typing import Any
 
 from prefect import task
+from prefect.cache_policies import CacheKeyFnPolicy
 from prefect.context import TaskRunContext
 from pydantic import BaseModel
 
@@ -28,6 +31,8 @@ from p2p_core.artifacts import (
 )
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
+from p2p_flows.cache_index import VettedCacheIndex
+from p2p_flows.cache_serializer import ArtifactJSONSerializer
 from p2p_flows.stages import Stages
 from p2p_flows.versioning import code_version
 
@@ -69,10 +74,15 @@ def stage_cache_key(context: TaskRunContext, parameters: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+# With key_storage set, Prefect keeps each entry's record apart from its result, where the
+# index vets it first (the record names the serializer Prefect loads the result with).
+STAGE_CACHE = CacheKeyFnPolicy(cache_key_fn=stage_cache_key, key_storage=VettedCacheIndex())
+
+
 def _stage_task(name: str, retries: int = 0) -> Any:
     return task(
-        name=name, cache_key_fn=stage_cache_key, persist_result=True, retries=retries,
-        retry_delay_seconds=1,
+        name=name, cache_policy=STAGE_CACHE, persist_result=True,
+        result_serializer=ArtifactJSONSerializer(), retries=retries, retry_delay_seconds=1,
     )
 
 

@@ -43,7 +43,8 @@ def _stability(config: TrainConfig) -> StabilityChecker | None:
     return checker
 
 
-@task(name="prepare-training-data", cache_policy=NO_CACHE)
+# Never read back (no cache): not persisted, so nothing of them is pickled to disk.
+@task(name="prepare-training-data", cache_policy=NO_CACHE, persist_result=False)
 def prepare_data(config: TrainConfig, out: Path) -> TrainingDataset:
     """Build the data folder, or reuse it when it was made from the same data config."""
     folder = out / DATA_DIR
@@ -75,7 +76,7 @@ def _sink(metrics: MetricsLog) -> Any:
     return log
 
 
-@task(name="train-model", cache_policy=NO_CACHE)
+@task(name="train-model", cache_policy=NO_CACHE, persist_result=False)
 def train_model(config: TrainConfig, out: Path, resume: bool) -> TrainingResult:
     trainer = registry.create("trainer", config.trainer.name, config.trainer.params,
                               allow=config.plugins.allow, deny=config.plugins.deny)

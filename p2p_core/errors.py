@@ -10,8 +10,9 @@ artifacts, never exceptions. Exceptions are for real errors::
     │   ├── ConfigError           a config file or override is invalid (names the key path)
     │   ├── SchemaVersionError    an artifact file has another schema version
     │   └── PluginNotFoundError   a plugin name is not installed (lists the installed names)
-    └── StageError                a stage failed for a reason that is not the input's fault
-        └── SolverError           a numerical solver crashed (not: "no solution")
+    ├── StageError                a stage failed for a reason that is not the input's fault
+    │   └── SolverError           a numerical solver crashed (not: "no solution")
+    └── CacheEntryError           a stored stage result that is not a valid p2p artifact
 
 Every message is one line that names what failed.
 """
@@ -90,3 +91,8 @@ class StageError(P2PError):
 
 class SolverError(StageError):
     """A numerical solver crashed or could not be called."""
+
+
+class CacheEntryError(P2PError):
+    """A stored stage result that is not a valid p2p artifact: it is never loaded, and the
+    stage is computed again."""
