@@ -25,6 +25,7 @@ generator found. For every step it checks:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 from p2p_core.artifacts.sequence import AssemblySequence, AssemblyStep, Support
 from p2p_core.artifacts.stability import (
@@ -37,6 +38,7 @@ from p2p_core.artifacts.stability import (
 from p2p_core.bricks import Brick, BrickDesign
 from p2p_core.physics.batch import check_many
 from p2p_core.protocols import StabilityChecker
+from p2p_core.side_by_side import run_side_by_side
 
 Cell = tuple[int, int, int]
 BATCH = 32  # questions per check_many call with batch=True
@@ -85,15 +87,19 @@ def replay_sequence(
     tool_side_studs: int = 0,
     tool_side_layers: int = 2,
     batch: bool = False,
+    workers: int = 1,
 ) -> ReplayReport:
     """Every problem of ``sequence`` for ``design``, in step order.
 
     ``checker=None`` checks geometry only; ``stability_every=k`` asks the checker about every
     k-th step and the last one only (geometry is checked at every step), for designs whose
-    full replay would take minutes; ``batch``: through the checker's ``check_many``.
+    full replay would take minutes; ``batch``: through the checker's ``check_many``, its
+    chunks answered by ``workers`` processes at once (:mod:`p2p_core.side_by_side`: the
+    same answers whatever the number).
     """
     replay = _Replay(design, checker, press_mass_kg, place_up_clearance_layers, stability_every)
     replay.tool_side = (tool_side_studs, tool_side_layers)
+    replay.workers = workers
     replay.run(sequence)
     replay.answer(batch)
     problems = sorted(replay.problems, key=lambda p: p.step)  # stable: geometry first
@@ -114,6 +120,7 @@ class _Replay:
         self.questions: list[_Question] = []
         self.evaluations = 0
         self.tool_side = (0, 2)
+        self.workers = 1
 
     def fail(self, step: int, brick: int, check: str, detail: str) -> None:
         self.problems.append(ReplayProblem(step, brick, check, detail))
@@ -297,12 +304,15 @@ class _Replay:
         return report.model_copy(update={"failing": failing})
 
     def _batched(self) -> list[StabilityReport]:
-        assert self.checker is not None
+        checker = self.checker
+        assert checker is not None
         variants = [StabilityVariant(bricks=q.indices, request=q.request)
                     for q in self.questions]
-        return [report for start in range(0, len(variants), BATCH)
-                for report in check_many(self.checker, self.design,
-                                         variants[start:start + BATCH])]
+        chunks = [variants[start:start + BATCH] for start in range(0, len(variants), BATCH)]
+        # the last chunks hold the largest structures, the longest to solve: taken first
+        jobs = [partial(check_many, checker, self.design, chunk) for chunk in reversed(chunks)]
+        answers = run_side_by_side(jobs, self.workers)
+        return [report for chunk in reversed(answers) for report in chunk]
 
 
 def _press_footprints(step: AssemblyStep) -> list[tuple[int, int, int, int]]:

@@ -69,6 +69,10 @@ class DisassemblyParams(BaseModel):
         description="lowest layer a brick may be pressed up into place from below (0: any); "
                     "the placing tool and its sensor come in under the brick as a support "
                     "arm does")
+    replay_workers: int = Field(
+        default=2, ge=1, le=64,
+        description="processes answering the stability questions of a given order's "
+                    "replay at once (the same answers whatever the number; 1: this process)")
     top_hold_min_distance_studs: float = Field(
         default=0.0, ge=0.0, le=1000.0,
         description="how far a hold from the top stays from a press from the top, press "
@@ -138,7 +142,8 @@ class DisassemblySequencer:
             report = replay_sequence(design, given, stability, press_mass_kg=p.press_mass_kg,
                                      place_up_clearance_layers=p.place_up_clearance_layers,
                                      tool_side_studs=p.tool_side_studs,
-                                     tool_side_layers=p.tool_side_layers, batch=True)
+                                     tool_side_layers=p.tool_side_layers, batch=True,
+                                     workers=p.replay_workers)
         except DesignError:  # an order for another design: a press lands inside a brick
             return None
         if not report.ok:

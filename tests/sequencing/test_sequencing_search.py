@@ -199,3 +199,21 @@ def test_the_batched_replay_finds_the_same_problems_as_one_check_each(d: BrickDe
         alone = replay_sequence(d, order, FakeLeverStability())
         batched = replay_sequence(d, order, FakeLeverStability(), batch=True)
         assert batched == alone
+
+
+def test_a_replay_answered_by_two_processes_finds_what_one_finds() -> None:
+    # 30 bricks raise more questions than one check_many chunk, so the chunks are shared
+    wall = BrickDesign(bricks=[Brick(x=2 * (k % 5), y=0, z=k // 5, h=2, w=2)
+                               for k in range(30)])
+    sequence = sequence_design(wall, FakeLeverStability(), seed=0,
+                               settings=SearchSettings(time_budget_s=20))
+    assert sequence.found
+    backwards = sequence.model_copy(update={"order": sequence.order[::-1],
+                                            "steps": sequence.steps[::-1]})
+    for order in (sequence, backwards):
+        one = replay_sequence(wall, order, FakeLeverStability(), batch=True)
+        two = replay_sequence(wall, order, FakeLeverStability(), batch=True, workers=2)
+        assert two == one
+        assert one.evaluations > 32
+    assert not replay_sequence(wall, backwards, FakeLeverStability(), batch=True,
+                               workers=2).ok
