@@ -8,6 +8,7 @@ from typing import Any
 from prefect import flow
 
 from p2p_core.artifacts import RunSummary
+from p2p_core.atomic import sweep_stale_temp_files
 from p2p_core.config import P2PConfig, build_config
 from p2p_core.formats import load_design
 from p2p_core.runs import RunFolder, new_run_dir
@@ -19,6 +20,7 @@ from p2p_flows.stages import Stages
 
 def run_design(config: P2PConfig, design_file: Path, run_dir: Path) -> RunSummary:
     design = load_design(design_file, inventory=config.inventory).design
+    sweep_stale_temp_files(run_dir)  # what a killed run into this folder left half-written
     folder = RunFolder(run_dir)
     folder.design("best", design, "best")
     stages = Stages(config)

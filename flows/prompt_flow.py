@@ -17,6 +17,7 @@ from prefect.task_runners import ThreadPoolTaskRunner
 
 from p2p_core.artifacts import Candidate, RunSummary
 from p2p_core.artifacts.run import Fallback
+from p2p_core.atomic import sweep_stale_temp_files
 from p2p_core.chain_order import verified_first
 from p2p_core.config import P2PConfig
 from p2p_core.generation.prompt import validate_prompt
@@ -66,6 +67,7 @@ def _best_heatmap(stages: Stages, folder: RunFolder, chain: ChainResult) -> None
 
 def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
     prompt = validate_prompt(prompt, config.run.max_prompt_chars)
+    sweep_stale_temp_files(run_dir)  # what a killed run into this folder left half-written
     stages = Stages(config)
     folder = RunFolder(run_dir)
     times: dict[str, float] = {}

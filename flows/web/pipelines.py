@@ -34,8 +34,12 @@ def ensure_prefect_api() -> None:
     started by the first client, and two runs starting it at once race (one fails)."""
     from prefect.client.orchestration import get_client
 
-    with _PREFECT_START, get_client(sync_client=True) as client:
-        client.api_healthcheck()
+    from p2p_flows.temporary_server import start_temporary_server
+
+    with _PREFECT_START:
+        start_temporary_server()  # one that dies with this process, even by SIGKILL
+        with get_client(sync_client=True) as client:
+            client.api_healthcheck()
 
 
 class PrefectPipelines:

@@ -45,6 +45,9 @@ def run(args: argparse.Namespace) -> int:
     from p2p_flows.batch_flow import p2p_batch
 
     check_items(job, args.job)
+    from p2p_flows.temporary_server import start_temporary_server
+
+    start_temporary_server()  # one that dies with this process, even by SIGKILL
     report = p2p_batch(job=job.model_dump(mode="json"), base_dir=str(args.job.parent),
                        out_dir=str(args.out))
     lines = [f"{r['id']}: {r['status']}" + (f" ({r['error']})" if r["error"] else "")

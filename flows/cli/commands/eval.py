@@ -35,6 +35,9 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     prefect_defaults(results_dir=out.parent / ".p2p-cache")
     from p2p_flows.eval_flow import p2p_eval
+    from p2p_flows.temporary_server import start_temporary_server
+
+    start_temporary_server()  # one that dies with this process, even by SIGKILL
 
     report = p2p_eval(config=config.model_dump(mode="json"), out_dir=str(out))
     markdown = (out / report["files"]["markdown"]).read_text(encoding="utf-8")

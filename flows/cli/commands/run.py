@@ -38,6 +38,9 @@ def run(args: argparse.Namespace) -> int:
         os.environ.setdefault("P2P_PROGRESS", "1")
     from p2p_flows.prompt_flow import prompt_to_product
     from p2p_flows.runners import make_task_runner
+    from p2p_flows.temporary_server import start_temporary_server
+
+    start_temporary_server()  # one that dies with this process, even by SIGKILL
 
     flow = prompt_to_product.with_options(task_runner=make_task_runner(config.run.task_runner))
     summary = flow(prompt=prompt, config=config.model_dump(mode="json"), run_dir=str(run_dir))

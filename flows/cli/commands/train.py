@@ -33,7 +33,10 @@ def run(args: argparse.Namespace) -> int:
     config = load_train_config(args.config, environ=os.environ, overrides=args.overrides)
     out = args.out or resolve(config.out_dir, config.base_dir)
     prefect_defaults(results_dir=out / ".p2p-cache")
+    from p2p_flows.temporary_server import start_temporary_server
     from p2p_flows.train_flow import p2p_train
+
+    start_temporary_server()  # one that dies with this process, even by SIGKILL
 
     summary = p2p_train(config=config.model_dump(mode="json"), out_dir=str(out),
                         resume=not args.fresh)
