@@ -14,6 +14,7 @@ from p2p_core.config import P2PConfig
 from p2p_core.robotics.allocation import file_order_sequence
 from p2p_flows.cli.arguments import seconds
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 
 DEFAULT_ALLOCATOR = "milp"
@@ -147,6 +148,8 @@ def _human(data: dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     config = read_config(args)
+    if args.out is not None:
+        check_output_file(args.out, "--out")
     design = read_design(args, config).design
     started = time.perf_counter()
     sequence, source = obtain_sequence(design, args, config)

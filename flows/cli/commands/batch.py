@@ -7,6 +7,7 @@ from pathlib import Path
 
 from p2p_core.batch import BatchJob, load_batch_job
 from p2p_core.errors import InputError
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
 
@@ -41,6 +42,7 @@ def check_items(job: BatchJob, path: Path) -> None:
 
 def run(args: argparse.Namespace) -> int:
     job = load_batch_job(args.job)
+    check_output_dir(args.out, "--out")
     prefect_defaults(results_dir=args.out / ".p2p-cache")
     from p2p_flows.batch_flow import p2p_batch
 

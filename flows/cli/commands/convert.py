@@ -7,6 +7,7 @@ from pathlib import Path
 
 from p2p_core.formats import save_design
 from p2p_flows.cli.common import add_design_argument, read_design
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 
 
@@ -19,6 +20,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_output_file(args.out, "")  # the positional OUT
     loaded = read_design(args)
     path = save_design(loaded.design, args.out)
     emit(

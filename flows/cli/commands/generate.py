@@ -19,6 +19,7 @@ from p2p_core.generation.heads import HeadOutcome, HeadPlan, run_heads
 from p2p_core.generation.prompt import validate_prompt
 from p2p_flows.cli.arguments import int_in, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 
 DEFAULT_GENERATOR = "procedural"
@@ -94,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
     if heads < 1 or seed < 0:
         raise InputError("--heads must be at least 1 and --seed at least 0")
     plan = _plan(args)
+    check_output_dir(args.out, "--out")  # before the heads' work, not after it
     start = time.perf_counter()
     outcomes = run_heads(plan, prompt, seed, heads, workers=args.workers)
     _fail_if_none(outcomes)

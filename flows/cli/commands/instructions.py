@@ -15,6 +15,7 @@ from typing import Any
 
 from p2p_core.errors import InputError
 from p2p_flows.cli.common import add_config_arguments, read_config
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 
 
@@ -42,8 +43,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--per-page {args.per_page}: choose 1..12 steps per page")
     if not args.source.exists():
         raise InputError(f"{args.source}: no such file or folder")
-    if args.out.exists() and not args.out.is_dir():
-        raise InputError(f"-o {args.out}: exists and is not a folder")
+    check_output_dir(args.out, "-o")
     config = read_config(args)
     source = read_source(args.source, config.inventory)
     planned = plan_order(source.design, config, known=source.sequence,

@@ -28,6 +28,7 @@ from p2p_flows.cli.common import (
     read_design,
     with_stage_defaults,
 )
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
@@ -80,6 +81,10 @@ def _timed(times: dict[str, float], key: str, call: Any) -> Any:
 def run(args: argparse.Namespace) -> int:
     config = planning_config(read_config(args), args.seed)
     check_installed(config)
+    if args.out is not None:
+        check_output_dir(args.out, "--out")
+    else:
+        check_output_dir(Path(config.run.out_dir), "run.out_dir")
     loaded = read_design(args, config)
     design = loaded.design
     stages = Stages(config)

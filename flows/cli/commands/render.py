@@ -20,6 +20,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError, PluginNotFoundError
 from p2p_core.rendering import NAMED_VIEWS
 from p2p_flows.cli.common import add_design_argument, read_design
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 
 RENDERER_BY_SUFFIX = {".png": "raster", ".html": "html"}
@@ -85,6 +86,7 @@ def read_order(path: Path | None, step: int | None) -> tuple[list[int] | None, i
 def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     renderer = renderer_for(args.out)
+    check_output_file(args.out, "-o")
     design = read_design(args).design
     order, highlight = read_order(args.sequence, args.step)
     report = stability_report(design, args.solver) if args.heatmap else None

@@ -31,6 +31,7 @@ from p2p_flows.cli.common import (
     read_design,
     with_stage_defaults,
 )
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
@@ -63,8 +64,7 @@ def check_out(file: Path, out: Path) -> None:
     """Refuse an output repair cannot or must not write: another format, a folder, FILE."""
     if out.suffix.lower() not in OUT_SUFFIXES:
         raise InputError(f"--out {out}: the file must end in {', '.join(OUT_SUFFIXES)}")
-    if out.is_dir():
-        raise InputError(f"--out {out}: is a folder, not a file")
+    check_output_file(out, "--out")
     same = out.resolve() == file.resolve()
     if not same and out.exists() and file.exists():
         same = os.path.samefile(out, file)  # a hard link to the input

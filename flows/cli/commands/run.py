@@ -7,9 +7,11 @@ import os
 import sys
 from pathlib import Path
 
+from p2p_core.errors import InputError
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import new_run_dir
 from p2p_flows.cli.common import add_config_arguments, read_config
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
 from p2p_flows.stages import Stages
@@ -31,8 +33,14 @@ def run(args: argparse.Namespace) -> int:
     prompt = validate_prompt(args.prompt, config.run.max_prompt_chars)
     Stages(config).check_choices()  # a wrong plugin name or param: one line, before Prefect
     out = args.out or Path(config.run.out_dir)
+    check_output_dir(out, "--out" if args.out else "run.out_dir")  # the cache lives there too
+    if args.run_dir is not None:
+        check_output_dir(args.run_dir, "--run-dir")
     run_dir = args.run_dir or new_run_dir(out, prompt)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:  # made or taken in the moment since the check
+        raise InputError(f"{run_dir}: cannot make the run folder ({exc.strerror})") from None
     prefect_defaults(results_dir=out / ".p2p-cache")
     if sys.stderr.isatty():
         os.environ.setdefault("P2P_PROGRESS", "1")

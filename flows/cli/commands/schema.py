@@ -9,6 +9,7 @@ from pathlib import Path
 
 from p2p_core.atomic import write_text_atomic
 from p2p_core.config import config_json_schema
+from p2p_flows.cli.out_paths import check_output_file
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -22,5 +23,6 @@ def run(args: argparse.Namespace) -> int:
     if args.out is None:
         sys.stdout.write(text)
     else:
+        check_output_file(args.out, "-o")
         write_text_atomic(args.out, text)
     return 0

@@ -13,6 +13,7 @@ from p2p_core.errors import InputError
 from p2p_core.formats import save_design
 from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 
 DEFAULT_SOLVER = "piqp"
@@ -45,6 +46,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--time-budget {args.time_budget}: must be more than 0 seconds")
     if args.ldr is not None and args.ldr.suffix.lower() not in (".ldr", ".mpd"):
         raise InputError(f"--ldr {args.ldr}: the file must end in .ldr or .mpd")
+    for flag, path in (("--out", args.out), ("--ldr", args.ldr)):
+        if path is not None:
+            check_output_file(path, flag)
     checker = _plugin(config, "stability", args.solver, DEFAULT_SOLVER, {})
     extra = {"time_budget_s": args.time_budget} if args.time_budget is not None else {}
     sequencer = _plugin(config, "sequencer", args.sequencer, DEFAULT_SEQUENCER, extra)

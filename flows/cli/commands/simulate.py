@@ -21,6 +21,7 @@ from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
 from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
+from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 from p2p_flows.twin.plan_files import PlanFiles, read_plan
 
@@ -99,6 +100,9 @@ def backend_params(name: str, args: argparse.Namespace, config: P2PConfig,
 
 def run(args: argparse.Namespace) -> int:
     config = read_config(args)
+    for flag, path in (("--out", args.out), ("--video", args.video)):
+        if path is not None:
+            check_output_file(path, flag)
     plan = read_plan(args.plan)
     name = _backend_name(args, config)
     if name != "trajectory-export" and (args.export is not None):
