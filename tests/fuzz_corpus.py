@@ -48,6 +48,10 @@ CORPUS = {
     "chain100.mpd": chain_mpd(100),
     "loop.mpd": f"0 FILE a.ldr\n1 16 0 0 0 {IDENTITY} b.ldr\n0 FILE b.ldr\n"
                 f"1 16 0 0 0 {IDENTITY} a.ldr\n",
+    "overflow_rotation.mpd": "0 FILE main.ldr\n1 16 0 0 0 1e200 0 0 0 1 0 0 0 1 s.ldr\n"
+                             "0 FILE s.ldr\n1 4 20 -24 20 1e200 0 0 0 1 0 0 0 1 3003.dat\n",
+    "overflow_position.mpd": f"0 FILE main.ldr\n1 16 1e308 0 0 {IDENTITY} s.ldr\n"
+                             f"0 FILE s.ldr\n1 4 1e308 -24 20 {IDENTITY} 3003.dat\n",
     "colour_minus_one.ldr": f"1 -1 20 -24 20 {IDENTITY} 3003.dat\n",
     "colour_huge.ldr": f"1 {'9' * 80} 20 -24 20 {IDENTITY} 3003.dat\n",
     "coords_1e20.ldr": f"1 4 1e20 -24 20 {IDENTITY} 3003.dat\n",

@@ -6,12 +6,10 @@ origin is the centre of the top face of the body; our ``(x, y, z)`` is LDraw ``(
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
-
-import numpy as np
-import numpy.typing as npt
 
 from p2p_core.bricks import DEFAULT_INVENTORY, Brick, BrickDesign, Inventory
 from p2p_core.errors import FormatError
@@ -28,7 +26,26 @@ MAX_COLOR = 0x3FFFFFF
 # that would only cost time to convert.
 MAX_NUMBER_CHARS = 64
 
-Matrix = npt.NDArray[np.float64]
+# 3x3 matrices are 9-tuples (row-major) and vectors 3-tuples of floats: plain Python is
+# several times faster than numpy on arrays this small, and a file may hold 100,000 parts.
+Matrix = tuple[float, ...]
+Vector = tuple[float, float, float]
+IDENTITY: Matrix = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+ORIGIN: Vector = (0.0, 0.0, 0.0)
+
+
+def _compose(a: Matrix, b: Matrix) -> Matrix:
+    if a is IDENTITY:
+        return b
+    return tuple(a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j]
+                 for i in range(3) for j in range(3))
+
+
+def _place(a: Matrix, v: Vector, t: Vector) -> Vector:
+    """``a·v + t``."""
+    return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2] + t[0],
+            a[3] * v[0] + a[4] * v[1] + a[5] * v[2] + t[1],
+            a[6] * v[0] + a[7] * v[1] + a[8] * v[2] + t[2])
 
 
 @dataclass(frozen=True)
@@ -36,24 +53,31 @@ class PlacedPart:
     part: str
     color: int
     rotation: Matrix
-    position: Matrix
+    position: Vector
     line: int
 
 
 def _split_files(text: str) -> tuple[str, dict[str, list[tuple[int, str]]]]:
-    """The main file's name and each ``0 FILE`` block's numbered lines (plain .ldr: one)."""
+    """The main file's name and each ``0 FILE`` block's numbered lines that are not
+    comments or blank (plain .ldr: one block)."""
     blocks: dict[str, list[tuple[int, str]]] = {}
     main = ""
     current: list[tuple[int, str]] | None = None
     for number, line in enumerate(text.splitlines(), start=1):
-        tokens = line.split()
-        if len(tokens) >= 3 and tokens[0] == "0" and tokens[1].upper() == "FILE":
-            name = " ".join(tokens[2:]).lower()
-            current = blocks.setdefault(name, [])
-            main = main or name
+        tokens = line.split(maxsplit=2)
+        if not tokens:
             continue
-        if len(tokens) >= 2 and tokens[0] == "0" and tokens[1].upper() == "NOFILE":
-            current = None
+        if tokens[0] == "0":
+            keyword = tokens[1].upper() if len(tokens) > 1 else ""
+            if keyword == "FILE" and len(tokens) == 3:
+                name = " ".join(tokens[2].split()).lower()
+                current = blocks.setdefault(name, [])
+                main = main or name
+            elif keyword == "NOFILE":
+                current = None
+            elif not main:  # a comment first: a plain .ldr, whose one block is the main one
+                main = "<main>"
+                current = blocks.setdefault(main, [])
             continue
         if current is None:
             if main:
@@ -64,13 +88,14 @@ def _split_files(text: str) -> tuple[str, dict[str, list[tuple[int, str]]]]:
     return main, blocks
 
 
-def _parse_type1(tokens: list[str], number: int, source: str) -> tuple[int, Matrix, Matrix, str]:
+def _parse_type1(tokens: list[str], number: int,
+                 source: str) -> tuple[int, Matrix, Vector, str]:
     if len(tokens) < 15:
         raise FormatError(
             f"type-1 line needs 15 fields, found {len(tokens)}", file=source, line=number
         )
     color_token = tokens[1]
-    if len(color_token) > MAX_NUMBER_CHARS or any(len(t) > MAX_NUMBER_CHARS for t in tokens[2:14]):
+    if max(map(len, tokens[1:14])) > MAX_NUMBER_CHARS:
         raise FormatError(f"type-1 line has a number longer than {MAX_NUMBER_CHARS} characters",
                           file=source, line=number)
     try:
@@ -81,10 +106,10 @@ def _parse_type1(tokens: list[str], number: int, source: str) -> tuple[int, Matr
     if not 0 <= color <= MAX_COLOR:
         raise FormatError(f"colour {color} is not an LDraw colour code (0 to {MAX_COLOR:#x})",
                           file=source, line=number)
-    if not all(np.isfinite(values)):
+    if not math.isfinite(sum(values)):  # inf or nan anywhere (or sums beyond 1e308: junk)
         raise FormatError("type-1 line has a non-finite number", file=source, line=number)
-    position = np.array(values[0:3])
-    rotation = np.array(values[3:12]).reshape(3, 3)
+    position = (values[0], values[1], values[2])
+    rotation = tuple(values[3:12])
     part = " ".join(tokens[14:]).strip().lower().replace("\\", "/")
     return color, rotation, position, part
 
@@ -96,12 +121,14 @@ class _Reference:
     part: str
     color: int
     rotation: Matrix
-    position: Matrix
+    position: Vector
     line: int
 
 
 class _Blocks:
-    """The blocks of a file, each parsed once, on first use (unused blocks are not read)."""
+    """The blocks of a file, each line parsed once, when first reached: a file over the
+    brick limit is refused after the limit's worth of lines, and unused blocks are never
+    read."""
 
     def __init__(self, blocks: dict[str, list[tuple[int, str]]], source: str):
         self._raw = blocks
@@ -111,12 +138,19 @@ class _Blocks:
     def __contains__(self, name: str) -> bool:
         return name in self._raw
 
+    def size(self, name: str) -> int:
+        return len(self._raw[name])
+
+    def reference(self, name: str, index: int) -> _Reference:
+        parsed = self._parsed.setdefault(name, [])
+        while len(parsed) <= index:
+            parsed.append(self._reference(*self._raw[name][len(parsed)]))
+        return parsed[index]
+
     def references(self, name: str) -> list[_Reference]:
-        if name not in self._parsed:
-            self._parsed[name] = [self._reference(number, line)
-                                  for number, line in self._raw[name]
-                                  if line.split() and line.split()[0] != "0"]
-        return self._parsed[name]
+        if self.size(name):
+            self.reference(name, self.size(name) - 1)
+        return self._parsed.get(name, [])
 
     def _reference(self, number: int, line: str) -> _Reference:
         tokens = line.split()
@@ -145,8 +179,7 @@ def _count_bricks(blocks: _Blocks, main: str, max_bricks: int) -> None:
     while frames:
         frame = frames[-1]
         name, index, total = frame
-        references = blocks.references(name)
-        if index == len(references):
+        if index == blocks.size(name):
             frames.pop()
             on_path.discard(name)
             counts[name] = total
@@ -154,9 +187,9 @@ def _count_bricks(blocks: _Blocks, main: str, max_bricks: int) -> None:
                 parent = frames[-1]
                 parent[2] += total
                 _check_total(parent[2], max_bricks, source,
-                             blocks.references(parent[0])[parent[1] - 1].line)
+                             blocks.reference(parent[0], parent[1] - 1).line)
             continue
-        reference = references[index]
+        reference = blocks.reference(name, index)
         frame[1] = index + 1
         part = reference.part
         if part not in blocks:
@@ -185,7 +218,7 @@ def _flatten(blocks: _Blocks, main: str) -> list[PlacedPart]:
     """Every part of the main block with its sub-files expanded, in file order (an explicit
     stack: the nesting is bounded by :func:`_count_bricks`, which has run)."""
     placed: list[PlacedPart] = []
-    frames = [(iter(blocks.references(main)), np.eye(3), np.zeros(3), MAIN_COLOR)]
+    frames = [(iter(blocks.references(main)), IDENTITY, ORIGIN, MAIN_COLOR)]
     while frames:
         references, rotation, position, color = frames[-1]
         reference = next(references, None)
@@ -193,8 +226,8 @@ def _flatten(blocks: _Blocks, main: str) -> list[PlacedPart]:
             frames.pop()
             continue
         child_color = color if reference.color == MAIN_COLOR else reference.color
-        world_rot = rotation @ reference.rotation
-        world_pos = rotation @ reference.position + position
+        world_rot = _compose(rotation, reference.rotation)
+        world_pos = _place(rotation, reference.position, position)
         if reference.part in blocks:
             frames.append((iter(blocks.references(reference.part)), world_rot, world_pos,
                            child_color))
@@ -206,19 +239,25 @@ def _flatten(blocks: _Blocks, main: str) -> list[PlacedPart]:
 
 def _footprint_axes(rotation: Matrix, line: int, source: str) -> bool:
     """True when the part's long side (local X) lies along world X; checks the rotation."""
-    rounded = np.round(rotation)
-    if np.abs(rotation - rounded).max() > ROTATION_TOLERANCE:
+    if rotation == IDENTITY:  # what exporters write for most bricks
+        return True
+    # composed sub-file transforms may overflow to inf or nan: no rotation at all
+    if not all(math.isfinite(v) for v in rotation) or max(
+            abs(v - round(v)) for v in rotation) > ROTATION_TOLERANCE:
         raise FormatError("rotation is not a multiple of 90 degrees", file=source, line=line)
-    if rounded[1, 1] != 1 or rounded[1, 0] or rounded[1, 2] or rounded[0, 1] or rounded[2, 1]:
+    r = [round(v) for v in rotation]
+    if r[4] != 1 or r[3] or r[5] or r[1] or r[7]:
         raise FormatError(
             "brick is not upright (rotation about a horizontal axis)", file=source, line=line
         )
-    block = rounded[np.ix_([0, 2], [0, 2])]
-    if not (np.abs(block).sum(axis=0) == 1).all() or not (np.abs(block).sum(axis=1) == 1).all():
+    # the XZ block (r0 r2 / r6 r8) must be a signed permutation
+    rows = (abs(r[0]) + abs(r[2]), abs(r[6]) + abs(r[8]))
+    columns = (abs(r[0]) + abs(r[6]), abs(r[2]) + abs(r[8]))
+    if rows != (1, 1) or columns != (1, 1):
         raise FormatError("rotation is not a signed permutation", file=source, line=line)
-    if round(float(np.linalg.det(rounded))) != 1:
+    if r[0] * r[8] - r[2] * r[6] != 1:  # the determinant, with the middle row (0, 1, 0)
         raise FormatError("rotation is mirrored", file=source, line=line)
-    return bool(abs(rounded[0, 0]) == 1)
+    return abs(r[0]) == 1
 
 
 def parse_ldraw(
@@ -242,7 +281,8 @@ def parse_ldraw(
     for index, ((footprint, x, y, origin_y, color, line), part) in enumerate(
             zip(rows, placed, strict=True)):
         layer = (lowest - origin_y) / LDU_PER_LAYER
-        if abs(layer - round(layer)) * LDU_PER_LAYER > GRID_TOLERANCE_LDU:
+        if not math.isfinite(layer) or \
+                abs(layer - round(layer)) * LDU_PER_LAYER > GRID_TOLERANCE_LDU:
             raise FormatError(
                 f"part {part.part} is off the layer grid (plates are not supported)",
                 file=source, line=line,
@@ -272,7 +312,8 @@ def _grid_brick(
     grid = []
     for centre, extent in ((cx, ex), (cz, ez)):
         corner = (centre - LDU_PER_STUD / 2 * extent) / LDU_PER_STUD
-        if abs(corner - round(corner)) * LDU_PER_STUD > GRID_TOLERANCE_LDU:
+        if not math.isfinite(corner) or \
+                abs(corner - round(corner)) * LDU_PER_STUD > GRID_TOLERANCE_LDU:
             raise FormatError(f"part {placed.part} is off the stud grid", file=source,
                               line=placed.line)
         grid.append(round(corner))

@@ -15,8 +15,8 @@ from p2p_core.bricks import Brick
 from p2p_core.errors import FormatError
 
 MAX_FILE_BYTES = 16 * 1024 * 1024
-# Ten times the largest design the sequencer and the stability solver are measured on;
-# 100,000 pydantic bricks take about a second and 100 MB to build.
+# Ten times the largest design the stability solver is asked to take (10,000 bricks); an
+# LDraw file of 100,000 bricks reads in about 3 s here, a text file in about 2 s.
 MAX_BRICKS = 100_000
 # Real models nest sub-models a handful of levels; the bound keeps expansion iterative work
 # over a short stack.

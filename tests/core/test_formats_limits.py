@@ -19,6 +19,8 @@ EXPECTED = {
     "bomb.mpd": ("bomb.mpd:74:", f"more than {MAX_BRICKS:,} bricks"),
     "chain100.mpd": ("chain100.mpd:128:", "nest deeper than 64 levels"),
     "loop.mpd": ("loop.mpd:4:", "includes itself"),
+    "overflow_rotation.mpd": ("overflow_rotation.mpd:4:", "not a multiple of 90 degrees"),
+    "overflow_position.mpd": ("overflow_position.mpd:4:", "off the stud grid"),
     "colour_minus_one.ldr": ("colour_minus_one.ldr:1:", "colour -1 is not an LDraw colour"),
     "colour_huge.ldr": ("colour_huge.ldr:1:", "longer than 64 characters"),
     "coords_1e20.ldr": ("coords_1e20.ldr:1:", "brick 0 (3003.dat): x: Input should be less"),
