@@ -21,6 +21,7 @@ from pathlib import Path
 
 from prefect.filesystems import WritableFileSystem
 from prefect.settings import get_current_settings
+from pydantic import PrivateAttr
 
 from p2p_core.atomic import write_bytes_atomic
 from p2p_core.errors import CacheEntryError
@@ -75,10 +76,18 @@ def vet_record(key: str, content: bytes, results: Path) -> None:
     ArtifactJSONSerializer().loads(read_entry_file(results / key))
 
 
+def _identity(path: Path) -> tuple[int, int, int]:
+    info = os.lstat(path)  # a result replaced or rewritten since gets another one
+    return info.st_ino, info.st_size, info.st_mtime_ns
+
+
 class VettedCacheIndex(WritableFileSystem):
     """Prefect ``key_storage`` that hands Prefect only records it has vetted (module text)."""
 
     _block_type_name = "p2p vetted cache index"
+    # Prefect reads a record twice on a hit (does it exist, then the read): the record and
+    # the result file's identity when last vetted, so an unchanged entry is decoded once here.
+    _vetted: dict[str, tuple[bytes, tuple[int, int, int]]] = PrivateAttr(default_factory=dict)
 
     def _path(self, key: str) -> Path:
         if not KEY.fullmatch(key):
@@ -87,13 +96,17 @@ class VettedCacheIndex(WritableFileSystem):
 
     def read_path(self, path: str, _sync: bool = True) -> bytes:  # type: ignore[override]
         # Prefect calls this to ask whether an entry exists (any error: a miss) and to read it.
-        file = self._path(path)
+        file, results = self._path(path), results_dir()
         try:
             content = read_entry_file(file)
-            vet_record(path, content, results_dir())
+            seen = (content, _identity(results / path))  # before the result is read
+            if self._vetted.get(str(file)) != seen:
+                vet_record(path, content, results)
+                self._vetted[str(file)] = seen
         except FileNotFoundError:
             raise ValueError(f"no cache entry {path}") from None  # a plain miss
         except CacheEntryError as exc:
+            self._vetted.pop(str(file), None)
             logger.warning("p2p stage cache: ignoring entry %s (%s); the stage runs again",
                            file, exc)
             raise

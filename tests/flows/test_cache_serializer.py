@@ -83,3 +83,23 @@ def test_a_record_is_vetted_with_its_result(tmp_path: Path, candidate: Candidate
     (tmp_path / KEY).symlink_to("/dev/zero")
     with pytest.raises(CacheEntryError):
         vet_record(KEY, _record(tmp_path), tmp_path)
+
+
+def test_an_entry_rewritten_after_its_vetting_is_vetted_again(
+    tmp_path: Path, candidate: Candidate
+) -> None:
+    from prefect.settings import PREFECT_RESULTS_LOCAL_STORAGE_PATH, temporary_settings
+
+    from p2p_flows.cache_index import VettedCacheIndex
+
+    results = tmp_path.resolve()
+    with temporary_settings({PREFECT_RESULTS_LOCAL_STORAGE_PATH: results}):
+        index = VettedCacheIndex()
+        (results / KEY).write_bytes(ArtifactJSONSerializer().dumps(candidate))
+        index.write_path(KEY, _record(results))
+        assert index.read_path(KEY) == index.read_path(KEY) == _record(results)
+        (results / KEY).write_bytes(b'{"p2p_cache": 1, "result": {"type": "Candidate"}}')
+        with pytest.raises(CacheEntryError):
+            index.read_path(KEY)
+        with pytest.raises(ValueError):  # no such entry: a plain miss
+            index.read_path("cd" * 32)
