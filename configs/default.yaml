@@ -12,6 +12,7 @@ run:
   max_prompt_chars: 2000
   task_runner: {kind: threads, max_workers: 4, dask_address: null}  # or processes, dask
   head_processes: true  # procedural/mesh heads in one process per core (false: in the threads)
+  head_check_budget_s: 12.0  # then a head that starts after one has an order skips its check (null: all check)
   max_candidates_tried: 8   # best-ranked candidates taken through the robot chain (all heads)
   reallocations: 4          # re-allocations without a choice motion planning failed on
 

@@ -12,6 +12,8 @@ parent runs threads).
 from __future__ import annotations
 
 import multiprocessing
+import threading
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from typing import TYPE_CHECKING
 
@@ -31,8 +33,8 @@ def _init_worker(config: P2PConfig) -> None:
     _WORKER["stages"] = Stages(config)
 
 
-def _generate(prompt: str, seed: int) -> Candidate:
-    return _WORKER["stages"].generate(prompt, seed)
+def _generate(prompt: str, seed: int, check: bool) -> Candidate:
+    return _WORKER["stages"].generate(prompt, seed, check=check)
 
 
 class HeadWorkers:
@@ -43,9 +45,13 @@ class HeadWorkers:
         self._pool = ProcessPoolExecutor(
             workers, mp_context=multiprocessing.get_context("spawn"),
             initializer=_init_worker, initargs=(config,))
+        # a head is handed over only when a worker is free, so what it is told to do
+        # (``may_check``) is decided when it really starts
+        self._free = threading.Semaphore(workers)
 
-    def generate(self, prompt: str, seed: int) -> Candidate:
-        return self._pool.submit(_generate, prompt, seed).result()
+    def generate(self, prompt: str, seed: int, may_check: Callable[[], bool]) -> Candidate:
+        with self._free:
+            return self._pool.submit(_generate, prompt, seed, may_check()).result()
 
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)

@@ -31,6 +31,7 @@ from p2p_core.config import P2PConfig
 from p2p_core.errors import ConfigError
 from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
+from p2p_flows.head_budget import HeadCheckBudget, noted_unchecked
 from p2p_flows.head_workers import HeadWorkers
 
 STAGE_ORDER = (
@@ -47,6 +48,7 @@ class Stages:
         self._plugins: dict[str, Any] = {}
         self._lock = threading.Lock()
         self._head_workers: HeadWorkers | None = None
+        self._check_budget: HeadCheckBudget | None = None
 
     def __getstate__(self) -> dict[str, Any]:
         # Sent to process or Dask workers: plugins are rebuilt there from the config.
@@ -90,34 +92,47 @@ class Stages:
         choice = getattr(self.config, stage)
         return choice.name if choice is not None else None
 
-    def constraints(self) -> Constraints:
+    def constraints(self, check_build_order: bool = True) -> Constraints:
         sequencer = self.plugin("sequencer") if self.enabled("sequencer") else None
         return Constraints(
             stability=self.plugin("stability"), inventory=self.config.inventory,
             world=self.config.run.world, sequencer=sequencer,
+            check_build_order=check_build_order,
         )
 
     # -- one method per stage ---------------------------------------------------------------
 
     @contextmanager
     def head_workers(self, heads: int) -> Iterator[None]:
-        """While open, :meth:`generate` of a pure-Python generator runs in one of
-        ``min(heads, cores)`` worker processes (see :mod:`p2p_flows.head_workers`)."""
-        workers = min(heads, os.cpu_count() or 1) if self.config.run.head_processes else 1
-        if workers < 2 or self._head_workers is not None or not self._pure_python_generator():
-            yield
-            return
-        self._head_workers = HeadWorkers(self.config, workers)
+        """One generation stage of ``heads`` heads: while open, the heads share a build-order
+        check budget (:mod:`p2p_flows.head_budget`), and :meth:`generate` of a pure-Python
+        generator runs in one of ``min(heads, cores)`` worker processes
+        (:mod:`p2p_flows.head_workers`)."""
+        self._check_budget = HeadCheckBudget(self.config.run.head_check_budget_s)
         try:
-            yield
+            workers = min(heads, os.cpu_count() or 1) if self.config.run.head_processes else 1
+            if (workers < 2 or self._head_workers is not None
+                    or not self._pure_python_generator()):
+                yield
+                return
+            self._head_workers = HeadWorkers(self.config, workers)
+            try:
+                yield
+            finally:
+                pool, self._head_workers = self._head_workers, None
+                pool.close()
         finally:
-            pool, self._head_workers = self._head_workers, None
-            pool.close()
+            self._check_budget = None
 
     @property
     def head_worker_count(self) -> int:
         """Worker processes the heads go to now (0: they run where they are called)."""
         return 0 if self._head_workers is None else self._head_workers.workers
+
+    def _checks_build_orders(self) -> bool:
+        """Whether the generator would check build orders (built-in ones: ``buildable``)."""
+        params = getattr(self.plugin("generator"), "params", None)
+        return self.enabled("sequencer") and bool(getattr(params, "buildable", True))
 
     def _pure_python_generator(self) -> bool:
         choice = self.config.generator
@@ -127,10 +142,22 @@ class Stages:
                                   deny=self.config.plugins.deny)
         return getattr(cls, "HEAD_EXECUTOR", "thread") == "process"
 
-    def generate(self, prompt: str, seed: int) -> Candidate:
+    def generate(self, prompt: str, seed: int, check: bool | None = None) -> Candidate:
+        """One head's candidate; ``check``: whether it checks its build order (None: as the
+        stage's shared check budget says, where one is open, else yes)."""
+        budget = self._check_budget
         if self._head_workers is not None:
-            return self._head_workers.generate(prompt, seed)
-        candidate: Candidate = self.plugin("generator").generate(prompt, seed, self.constraints())
+            candidate = self._head_workers.generate(
+                prompt, seed, budget.may_check if budget is not None else lambda: True)
+        else:
+            if check is None:
+                check = budget.may_check() if budget is not None else True
+            candidate = self.plugin("generator").generate(prompt, seed,
+                                                          self.constraints(check))
+            if not check and self._checks_build_orders():
+                candidate = noted_unchecked(candidate)
+        if budget is not None:
+            budget.record(candidate)
         return candidate
 
     def rank(self, prompt: str, candidates: list[Candidate]) -> Ranking:

@@ -69,6 +69,12 @@ class RunSettings(_Strict):
         default=True, description="run the heads of a pure-Python generator (procedural, "
         "mesh) in one worker process per core, not in the task runner's threads, where they "
         "would share one core and their time budgets would buy a fraction of the work")
+    head_check_budget_s: float | None = Field(
+        default=12.0, gt=0, le=3600,
+        description="seconds of the generation stage the heads' build-order checks share: "
+        "once they have passed and a head has come back with an order, a head that starts "
+        "later keeps its design unchecked (ranked after the checked ones; the chain searches "
+        "its order if it gets there); null: every head checks")
     max_candidates_tried: int = Field(
         default=8, ge=1, le=64,
         description="best-ranked candidates taken through the robot chain before giving up "

@@ -22,3 +22,6 @@ class Constraints:
     inventory: Inventory = DEFAULT_INVENTORY
     world: WorldSize = field(default_factory=WorldSize)
     sequencer: Sequencer | None = None
+    # False: make the design without its build-order check this time (the heads' shared
+    # check budget is spent and another head has an order: see Stages.generate)
+    check_build_order: bool = True

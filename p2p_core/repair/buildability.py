@@ -96,9 +96,12 @@ def with_legs_noted(candidate: Candidate, legs: int) -> Candidate:
 def checking_sequencer(params: BuildabilityParams,
                        constraints: GenerationConstraints) -> Sequencer | None:
     """The sequencer of the check (its quick form where it has one), or None when the
-    generator is not to check: ``buildable`` off or no sequencer configured."""
+    generator is not to check: ``buildable`` off, no sequencer configured, or the
+    constraints' ``check_build_order`` false (an optional field of the protocol)."""
     sequencer: Sequencer | None = getattr(constraints, "sequencer", None)
     if not params.buildable or sequencer is None:
+        return None
+    if not getattr(constraints, "check_build_order", True):
         return None
     quick = getattr(sequencer, "quick_check", None)
     if quick is None:

@@ -8,8 +8,11 @@ import pickle
 
 import pytest
 
+from p2p_core.artifacts import AssemblySequence, Candidate
+from p2p_core.bricks import BrickDesign
 from p2p_core.config import load_config
 from p2p_core.errors import DesignError, FormatError, InputError, StageError
+from p2p_flows.head_budget import HeadCheckBudget
 from p2p_flows.stages import Stages
 
 # no sequencer: nothing time-budgeted, so a head gives the same design wherever it runs
@@ -57,3 +60,36 @@ def test_errors_cross_processes_unchanged(error: Exception) -> None:
     again = pickle.loads(pickle.dumps(error))
     assert type(again) is type(error) and str(again) == str(error)
     assert vars(again) == vars(error)
+
+
+def test_heads_check_until_the_shared_budget_is_spent_and_one_has_an_order() -> None:
+    now = [0.0]
+    budget = HeadCheckBudget(10.0, clock=lambda: now[0])
+    unchecked = Candidate(prompt="p", design=BrickDesign(), generator="g", seed=0)
+    with_order = unchecked.model_copy(update={"build_order": AssemblySequence(found=True)})
+    now[0] = 11.0
+    assert budget.may_check()  # past the budget, but no head has an order yet
+    budget.record(unchecked)
+    assert budget.may_check()
+    budget.record(with_order)
+    assert not budget.may_check()
+    assert HeadCheckBudget(None, clock=lambda: now[0]).may_check()
+    early = HeadCheckBudget(10.0, clock=lambda: now[0])
+    early.record(with_order)
+    assert early.may_check()  # an order, but the budget is not spent
+
+
+@pytest.mark.parametrize("processes", [False, True])
+def test_a_head_after_the_spent_budget_keeps_its_design_unchecked(processes: bool) -> None:
+    if processes and (os.cpu_count() or 1) < 2:
+        pytest.skip("one core: heads stay in threads")
+    config = load_config(None, overrides=[
+        "run.heads=2", "run.head_check_budget_s=0.001", f"run.head_processes={processes}"])
+    stages = Stages(config)
+    with stages.head_workers(2):
+        first, second = (stages.generate("a small table", seed) for seed in (0, 1))
+    assert first.build_order is not None and first.build_order.found
+    assert second.build_order is None and second.stable
+    assert any("not checked" in w for w in second.warnings)
+    with stages.head_workers(2):  # a new stage: a new budget
+        assert stages.generate("a small table", 1).build_order is not None
