@@ -1,11 +1,11 @@
-"""Stage and flow results as JSON with a type tag from an allow-list, never pickle.
+"""Stage results as JSON with a type tag from an allow-list, never pickle.
 
 Prefect's own serializers will not do for a cache anyone may write to: ``pickle`` runs code
 on load, and the ``json`` one instantiates any importable class a ``__class__`` key names.
 This one writes ``{"type": TAG, "value": ...}`` where TAG is a p2p artifact (validated by its
-own pydantic model on load), ``bytes`` (a picture), ``list``/``tuple`` of those, ``none``, or
-``json`` (plain JSON data: a flow's summary). Anything else is refused on write, and on load
-is a :class:`CacheEntryError` (see cache_index.py: a cache miss, never code).
+own pydantic model on load), ``bytes`` (a picture), ``list``/``tuple`` of those, or ``none``.
+Anything else is refused on write, and on load is a :class:`CacheEntryError` (see
+cache_index.py: a cache miss, never code).
 """
 
 from __future__ import annotations
@@ -39,7 +39,6 @@ ARTIFACT_TYPES: dict[str, type[Artifact]] = {
     for cls in (Candidate, Ranking, StabilityReport, AssemblySequence, RepairReport, TaskPlan,
                 MotionPlan, TemporalPlanGraph, ExecutionReport, BrickDesign)
 }
-PLAIN_JSON = (str, int, float, bool, type(None))
 
 
 def encode(value: Any) -> dict[str, Any]:
@@ -52,8 +51,6 @@ def encode(value: Any) -> dict[str, Any]:
         return {"type": type(value).__name__, "value": value.model_dump(mode="json")}
     if isinstance(value, list | tuple):
         return {"type": type(value).__name__, "value": [encode(v) for v in value]}
-    if isinstance(value, dict) and _is_plain_json(value):
-        return {"type": "json", "value": value}
     raise TypeError(f"{type(value).__name__} is not a p2p artifact the stage cache stores")
 
 
@@ -74,8 +71,6 @@ def decode(node: Any, where: str = "result") -> Any:
     if tag in ("list", "tuple") and isinstance(value, list):
         items = [decode(v, f"{where}[{i}]") for i, v in enumerate(value)]
         return items if tag == "list" else tuple(items)
-    if tag == "json" and isinstance(value, dict) and _is_plain_json(value):
-        return value
     if tag in ARTIFACT_TYPES:
         try:
             return ARTIFACT_TYPES[tag].from_dict(value, source=where)
@@ -84,16 +79,8 @@ def decode(node: Any, where: str = "result") -> Any:
     raise CacheEntryError(f"{where}: type {tag[:40]!r} is not one the stage cache stores")
 
 
-def _is_plain_json(value: Any) -> bool:
-    if isinstance(value, dict):
-        return all(isinstance(k, str) and _is_plain_json(v) for k, v in value.items())
-    if isinstance(value, list):
-        return all(_is_plain_json(v) for v in value)
-    return isinstance(value, PLAIN_JSON)
-
-
 class ArtifactJSONSerializer(Serializer):  # type: ignore[type-arg]
-    """Prefect result serializer of p2p's stage and flow results (see the module's text)."""
+    """Prefect result serializer of p2p's stage results (see the module's text)."""
 
     type: str = Field(default=SERIALIZER_TYPE, frozen=True)
     FORMAT: ClassVar[int] = 1

@@ -29,15 +29,16 @@ def candidate() -> Candidate:
 def test_every_result_kind_comes_back_equal(candidate: Candidate) -> None:
     serializer = ArtifactJSONSerializer()
     for value in (candidate, candidate.design, b"\x89PNG\x00", None, [candidate, b"x"],
-                  (candidate, None), {"status": "completed", "times_s": {"total": 1.5}}):
+                  (candidate, None)):
         blob = serializer.dumps(value)
         json.loads(blob)  # plain JSON on disk
         assert serializer.loads(blob) == value
 
 
-def test_what_is_not_an_artifact_is_refused_on_write() -> None:
-    with pytest.raises(TypeError):
-        ArtifactJSONSerializer().dumps(Path("/etc"))
+def test_what_is_not_an_artifact_is_refused_on_write(candidate: Candidate) -> None:
+    for value in (Path("/etc"), {"status": "completed"}, [candidate.model_dump()]):
+        with pytest.raises(TypeError):
+            ArtifactJSONSerializer().dumps(value)
 
 
 @pytest.mark.parametrize("result", [
@@ -45,17 +46,12 @@ def test_what_is_not_an_artifact_is_refused_on_write() -> None:
     {"__class__": "pathlib.PurePosixPath", "data": "/"},  # what Prefect's json would build
     {"type": "Candidate", "value": {"kind": "Candidate"}},
     {"type": "bytes", "value": "not base64!"},
+    {"type": "json", "value": {"__class__": "pathlib.PurePosixPath", "data": "/"}},
 ])
 def test_a_tampered_entry_is_an_error_not_an_object(result: dict[str, object]) -> None:
     blob = json.dumps({"p2p_cache": 1, "result": result}).encode()
     with pytest.raises(CacheEntryError):
         ArtifactJSONSerializer().loads(blob)
-
-
-def test_plain_json_with_a_class_key_stays_data() -> None:
-    data = {"__class__": "pathlib.PurePosixPath", "data": "/etc"}
-    blob = json.dumps({"p2p_cache": 1, "result": {"type": "json", "value": data}}).encode()
-    assert ArtifactJSONSerializer().loads(blob) == data
 
 
 def _record(results: Path, **changes: object) -> bytes:
