@@ -141,12 +141,15 @@ class Execution:
                 if t > end + EPS:
                     if last < end - EPS:  # the final state is checked (and shown) too
                         self._instant(end, check=True, frame=False)
+                    self._pose(end)
                     return
             elif not self._queue:
                 self.stalled = self._stall_reason(t)
+                self._pose(t)
                 return
             if t > limit:
                 self.stalled = f"stopped at {t:.1f} s of simulated time (limit)"
+                self._pose(t)
                 return
             self._process_until(t)
             is_tick = abs(t - t_tick) <= EPS
@@ -158,11 +161,17 @@ class Execution:
 
     def _instant(self, t: float, *, check: bool, frame: bool) -> None:
         qs = [self.timeline.q_at(a, t) for a in range(self.timeline.n_arms)]
-        self.twin.set_arms(qs)
-        if check:
+        if check:  # the monitor's own world poses the arms: the twin's bodies need not move
             self.monitor.record(t, qs, self._contact_sets(t))
         if frame:
+            self.twin.set_arms(qs)
             self.recorder.frame()
+
+    def _pose(self, t: float) -> None:
+        """The twin's arms (and what they hold) where they are at ``t``: the twin is
+        kinematic, so its bodies are posed only where they are read (events, pictures, the
+        end), never at every step."""
+        self.twin.set_arms([self.timeline.q_at(a, t) for a in range(self.timeline.n_arms)])
 
     def _contact_sets(self, t: float) -> ContactSets:
         empty: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
@@ -202,8 +211,7 @@ class Execution:
         while self._queue and self._queue[0].time <= t + EPS:
             event = heapq.heappop(self._queue)
             now = event.time
-            self.twin.set_arms([self.timeline.q_at(a, now)
-                                for a in range(self.timeline.n_arms)])
+            self._pose(now)
             handler = getattr(self, f"_on_{event.kind}")
             changed = handler(now, event.payload)
             if changed:
