@@ -17,7 +17,7 @@ from prefect.artifacts import create_table_artifact
 
 from p2p_core.atomic import write_text_atomic
 from p2p_core.batch import BatchItem, BatchJob
-from p2p_core.config import P2PConfig, build_config, read_yaml
+from p2p_core.config import ConfigSources, P2PConfig, build_config, config_sources, read_yaml
 from p2p_core.runs import new_run_dir
 from p2p_flows.design_flow import run_design
 from p2p_flows.prompt_flow import run_prompt
@@ -28,17 +28,23 @@ SUMMARY_COLUMNS = (
 )
 
 
+def _config_source(job: BatchJob, base_dir: Path) -> str:
+    return str(base_dir / job.config) if isinstance(job.config, str) else "config"
+
+
 def item_config(job: BatchJob, base_dir: Path, item: BatchItem) -> P2PConfig:
     """The effective config of one item: the job's config with the item's ``set``."""
-    source = "config"
-    if isinstance(job.config, str):
-        source = str(base_dir / job.config)
-        data = read_yaml(source)
-    else:
-        data = dict(job.config or {})
+    source = _config_source(job, base_dir)
+    data = read_yaml(source) if isinstance(job.config, str) else dict(job.config or {})
     # A problem is blamed on the config file, the item's ``set:`` or a P2P__ variable.
     return build_config(data, environ=os.environ, overrides=item.overrides(),
                         source=source, set_label="set")
+
+
+def item_sources(job: BatchJob, base_dir: Path, item: BatchItem) -> ConfigSources:
+    """Who set what in :func:`item_config`'s config, for its plugin checks."""
+    return config_sources(_config_source(job, base_dir), os.environ, item.overrides(),
+                          set_label="set")
 
 
 def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,

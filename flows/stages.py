@@ -9,7 +9,7 @@ from __future__ import annotations
 import inspect
 import os
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -27,8 +27,8 @@ from p2p_core.artifacts import (
 )
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig
-from p2p_core.errors import ConfigError
+from p2p_core.config import ConfigSources, P2PConfig
+from p2p_core.errors import ConfigError, PluginNotFoundError
 from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
 from p2p_flows.head_budget import HeadCheckBudget, noted_unchecked
@@ -38,6 +38,29 @@ STAGE_ORDER = (
     "generator", "ranker", "stability", "sequencer", "repairer", "allocator",
     "motion_planner", "scheduler", "robot",
 )
+
+
+def check_plugin_choices(config: P2PConfig, stages: Iterable[str], *, names_only: bool = False,
+                         sources: ConfigSources | None = None) -> dict[str, str]:
+    """:meth:`Stages.check_choices` for the named ``stages``; returns stage -> plugin name."""
+    chosen = [(stage, choice) for stage in stages
+              if (choice := getattr(config, stage)) is not None]
+    allow, deny = config.plugins.allow, config.plugins.deny
+    for stage, choice in chosen:  # names first: no plugin is imported for a typo
+        try:
+            registry.installed_entry(stage, choice.name, allow=allow, deny=deny)
+        except PluginNotFoundError as exc:
+            if sources is None:
+                raise
+            raise PluginNotFoundError(f"{sources.of(stage, 'name')}: {exc}") from None
+    if not names_only:
+        for stage, choice in chosen:
+            cls = registry.load_class(stage, choice.name, allow=allow, deny=deny)
+            registry.validate_params(
+                cls, choice.params, where=stage,
+                source=sources.source if sources else None,
+                origins=sources.origins if sources else None)
+    return {stage: choice.name for stage, choice in chosen}
 
 
 class Stages:
@@ -57,21 +80,13 @@ class Stages:
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__init__(state["config"])  # type: ignore[misc]
 
-    def check_choices(self, *, names_only: bool = False) -> None:
+    def check_choices(self, *, names_only: bool = False,
+                      sources: ConfigSources | None = None) -> None:
         """Every configured stage names an installed plugin whose params validate; else the
-        first that does not, as an :class:`InputError` (before anything runs).
+        first that does not, as an :class:`InputError` (before anything runs), blamed on
+        the file or override that chose it where ``sources`` says.
         ``names_only``: the names alone, importing no plugin."""
-        config = self.config
-        chosen = [(stage, choice) for stage in STAGE_ORDER
-                  if (choice := getattr(config, stage)) is not None]
-        allow, deny = config.plugins.allow, config.plugins.deny
-        for stage, choice in chosen:  # names first: no plugin is imported for a typo
-            registry.installed_entry(stage, choice.name, allow=allow, deny=deny)
-        if names_only:
-            return
-        for stage, choice in chosen:
-            cls = registry.load_class(stage, choice.name, allow=allow, deny=deny)
-            registry.validate_params(cls, choice.params, where=stage)
+        check_plugin_choices(self.config, STAGE_ORDER, names_only=names_only, sources=sources)
 
     def enabled(self, stage: str) -> bool:
         return getattr(self.config, stage) is not None

@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -26,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from p2p_core.bricks import Inventory, WorldSize
 from p2p_core.errors import ConfigError
-from p2p_core.pydantic_errors import describe
+from p2p_core.pydantic_errors import blame, describe
 from p2p_core.safe_yaml import YamlRefused, parse_yaml, read_yaml_file
 
 ENV_PREFIX = "P2P__"
@@ -238,6 +239,26 @@ def build_config(
         return P2PConfig.model_validate(merged)
     except ValidationError as exc:
         raise ConfigError(describe(exc, source, origins=origins)) from None
+
+
+@dataclass(frozen=True)
+class ConfigSources:
+    """Who set what in a built config, for problems found only later (a plugin's name or
+    params, checked when it loads): ``source`` (the file) unless an override set the key."""
+
+    source: str
+    origins: Mapping[tuple[str, ...], str] = field(default_factory=dict)
+
+    def of(self, *keys: str) -> str:
+        return blame(keys, self.origins) or self.source
+
+
+def config_sources(
+    source: str, environ: Mapping[str, str] | None = None, overrides: Iterable[str] = (), *,
+    set_label: str = "--set",
+) -> ConfigSources:
+    """The :class:`ConfigSources` of :func:`build_config` called with the same layers."""
+    return ConfigSources(source, apply_overrides({}, environ, overrides, set_label=set_label))
 
 
 def load_config(

@@ -59,7 +59,7 @@ def describe(
     groups: dict[str | None, list[str]] = {}
     found = problems(exc, prefix)
     for loc, message in found[:MAX_PROBLEMS]:
-        where = _origin(loc, origins or {}) or source
+        where = blame(loc, origins or {}) or source
         groups.setdefault(where, []).append(f"{key_path(loc) or '(top level)'}: {message}")
     text = "; ".join(
         f"{one_line(where)}: {'; '.join(lines)}" if where else "; ".join(lines)
@@ -69,9 +69,13 @@ def describe(
     return f"{text} (and {more} more)" if more > 0 else text
 
 
-def _origin(loc: Loc, origins: Mapping[tuple[str, ...], str]) -> str | None:
+def blame(loc: Loc, origins: Mapping[tuple[str, ...], str]) -> str | None:
+    """Who set the key path ``loc``, from ``origins``; None: nobody there (the file did)."""
     keys = tuple(str(p) for p in loc)
     for n in range(len(keys), 0, -1):
         if keys[:n] in origins:
             return origins[keys[:n]]
-    return None
+    # A problem of a whole section (an unknown one, a model's own check) that overrides
+    # reach into is theirs: ``--set seeed.x=1`` made the section ``seeed``.
+    below = [origin for key, origin in origins.items() if keys and key[: len(keys)] == keys]
+    return " and ".join(dict.fromkeys(below)) or None

@@ -14,7 +14,7 @@ another API version is skipped with a warning instead of failing later.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
@@ -164,12 +164,17 @@ def params_model(cls: type[Any]) -> type[BaseModel]:
     return model
 
 
-def validate_params(cls: type[Any], params: dict[str, Any], *, where: str) -> BaseModel:
-    """The plugin's own params model, built from config; errors name the key path."""
+def validate_params(
+    cls: type[Any], params: dict[str, Any], *, where: str, source: str | None = None,
+    origins: Mapping[tuple[str, ...], str] | None = None,
+) -> BaseModel:
+    """The plugin's own params model, built from config; errors name the key path, and the
+    file (``source``) or override (``origins``, by key path) that set it."""
     try:
         return params_model(cls).model_validate(params)
     except ValidationError as exc:
-        raise ConfigError(describe(exc, prefix=(where, "params"))) from None
+        raise ConfigError(describe(exc, source, prefix=(where, "params"),
+                                   origins=origins)) from None
 
 
 def create(

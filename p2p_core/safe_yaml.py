@@ -38,6 +38,7 @@ MAX_INT_DIGITS = 100
 
 _TAG = "tag:yaml.org,2002:"
 _PLAIN_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
+_CHECKED_SCALARS = {_TAG + t for t in ("int", "float", "bool")}
 # Resolvers of YAML 1.1 that make values which are not JSON (dates) or no value at all
 # (``=`` resolves to !!value, which safe_load cannot even construct).
 _DROPPED_RESOLVERS = {_TAG + "timestamp", _TAG + "value"}
@@ -84,7 +85,8 @@ class _Checker:
     """Walks the composed node graph once per node (aliases share nodes) and counts the
     values the document would expand to, before anything is built."""
 
-    def __init__(self) -> None:
+    def __init__(self, loader: _ConfigLoader) -> None:
+        self.loader = loader
         self.sizes: dict[int, int] = {}
         self.open: set[int] = set()
 
@@ -102,6 +104,15 @@ class _Checker:
         self.sizes[id(node)] = total
         return total
 
+    def _construct(self, node: ScalarNode, path: tuple[str, ...]) -> None:
+        # Only an explicit tag (``!!int x``) makes a value that does not fit; pyyaml then
+        # raises whatever int() or its lookup table raise.
+        try:
+            self.loader.construct_object(node)
+        except (ValueError, KeyError, TypeError, ArithmeticError):
+            tag = node.tag.replace(_TAG, "!!")
+            raise _Refused(node, path, f"{one_line(node.value)!r} is not a valid {tag}") from None
+
     def _children(self, node: Node, path: tuple[str, ...]) -> int:
         if node.tag not in _PLAIN_TAGS and not (
             isinstance(node, ScalarNode) and node.tag == _TAG + "merge"
@@ -113,6 +124,8 @@ class _Checker:
             if node.tag == _TAG + "int" and len(node.value) > MAX_INT_DIGITS:
                 raise _Refused(node, path, f"an integer of {len(node.value)} characters "
                                f"(at most {MAX_INT_DIGITS})")
+            if node.tag in _CHECKED_SCALARS:
+                self._construct(node, path)
             return 0
         total = 0
         if isinstance(node, SequenceNode):
@@ -139,7 +152,7 @@ def parse_yaml(text: str) -> Any:
         node = loader.get_single_node()
         if node is None:
             return None
-        _Checker().size(node, ())
+        _Checker(loader).size(node, ())
         return loader.construct_document(node)
     except _Refused as refused:
         raise YamlRefused(refused.line, refused.path, refused.reason) from None

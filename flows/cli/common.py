@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig, PluginChoice, load_config
+from p2p_core.config import ConfigSources, P2PConfig, PluginChoice, config_sources, load_config
 from p2p_core.formats import LoadedDesign, load_design
 
 
@@ -30,6 +30,14 @@ def add_config_arguments(parser: argparse.ArgumentParser) -> None:
 
 def read_config(args: argparse.Namespace) -> P2PConfig:
     return load_config(args.config, environ=os.environ, overrides=args.overrides)
+
+
+def config_sources_of(args: argparse.Namespace, path: Path | None = None) -> ConfigSources:
+    """Who set what in :func:`read_config`'s config (``path``: a command's own config file
+    argument), to blame a plugin's name or params found wrong later on the right layer."""
+    path = path if path is not None else args.config
+    return config_sources(str(path) if path is not None else "defaults", os.environ,
+                          args.overrides)
 
 
 def read_design(args: argparse.Namespace, config: P2PConfig | None = None) -> LoadedDesign:

@@ -33,6 +33,7 @@ def test_an_alias_bomb_is_refused_at_once():
     ("huge_integer.yaml", r":2: run.seed: an integer of 107 characters"),
     ("date_seed.yaml", r": run.seed: Input should be a valid integer"),
     ("newline_key.yaml", r': run."seed\\nheads": unknown key'),
+    ("bad_explicit_tags.yaml", r":2: run.seed: 'x' is not a valid !!int"),
 ])
 def test_what_no_config_may_hold_names_file_line_and_key(name, says):
     with pytest.raises(ConfigError) as caught:

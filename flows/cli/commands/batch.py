@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from p2p_core.batch import BatchJob, load_batch_job
+from p2p_core.config import ConfigSources
 from p2p_core.errors import InputError
 from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
@@ -23,19 +24,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def check_items(job: BatchJob, path: Path) -> None:
     """Every item's config builds and names installed plugins with valid params, before
     any item runs (an invalid job exits 2, naming the item)."""
-    from p2p_flows.batch_flow import item_config
+    from p2p_flows.batch_flow import item_config, item_sources
     from p2p_flows.stages import Stages
 
-    items: list[tuple[str, Stages]] = []
+    items: list[tuple[str, Stages, ConfigSources]] = []
     for item, item_id in zip(job.items, job.item_ids(), strict=True):
         try:
-            items.append((item_id, Stages(item_config(job, path.parent, item))))
+            items.append((item_id, Stages(item_config(job, path.parent, item)),
+                          item_sources(job, path.parent, item)))
         except InputError as exc:
             raise InputError(f"{path}: item {item_id}: {exc}") from None
     for names_only in (True, False):  # every name before any plugin is imported
-        for item_id, stages in items:
+        for item_id, stages, sources in items:
             try:
-                stages.check_choices(names_only=names_only)
+                stages.check_choices(names_only=names_only, sources=sources)
             except InputError as exc:
                 raise InputError(f"{path}: item {item_id}: {exc}") from None
 

@@ -6,9 +6,10 @@ import argparse
 import os
 from pathlib import Path
 
-from p2p_core import registry
 from p2p_core.config import load_config
+from p2p_flows.cli.common import config_sources_of
 from p2p_flows.cli.output import emit
+from p2p_flows.stages import check_plugin_choices
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -22,13 +23,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     config = load_config(args.file, environ=os.environ, overrides=args.overrides)
-    stages = {}
-    for stage, choice in config.stage_choices().items():
-        cls = registry.load_class(
-            stage, choice.name, allow=config.plugins.allow, deny=config.plugins.deny
-        )
-        registry.validate_params(cls, choice.params, where=stage)
-        stages[stage] = choice.name
+    stages = check_plugin_choices(config, config.stage_choices(),
+                                  sources=config_sources_of(args, args.file))
     emit(
         {"valid": True, "file": str(args.file), "stages": stages,
          "fingerprint": config.fingerprint()},

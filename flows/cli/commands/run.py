@@ -10,7 +10,7 @@ from pathlib import Path
 from p2p_core.errors import InputError
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import new_run_dir
-from p2p_flows.cli.common import add_config_arguments, read_config
+from p2p_flows.cli.common import add_config_arguments, config_sources_of, read_config
 from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
@@ -31,7 +31,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     config = read_config(args)
     prompt = validate_prompt(args.prompt, config.run.max_prompt_chars)
-    Stages(config).check_choices()  # a wrong plugin name or param: one line, before Prefect
+    # A wrong plugin name or param: one line, before Prefect, naming the file or --set.
+    Stages(config).check_choices(sources=config_sources_of(args))
     out = args.out or Path(config.run.out_dir)
     check_output_dir(out, "--out" if args.out else "run.out_dir")  # the cache lives there too
     if args.run_dir is not None:

@@ -1,0 +1,3 @@
+run:
+  seed: !!int x
+  heads: !!bool maybe
