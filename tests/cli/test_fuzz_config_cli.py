@@ -46,6 +46,9 @@ def tripwire(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(temporary_server, "start_temporary_server", stop)
     for command in (run_command, batch_command):  # no Prefect settings left in os.environ
         monkeypatch.setattr(command, "prefect_defaults", lambda **kwargs: None)
+        # A server started ahead of the checks is none: the checks then run, and the
+        # tripwire above is where the server would start.
+        monkeypatch.setattr(command, "start_server_early", lambda: None, raising=False)
 
 
 def p2p(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, str]:
