@@ -24,12 +24,15 @@ TINY = str(REPO / "examples" / "tiny.txt")
     (["convert", TINY, "/proc/p2p.ldr"], "p2p convert: error: /proc/p2p.ldr: cannot write"),
     (["convert", TINY, "/dev/null"], "p2p convert: error: /dev/null: exists and is not a regul"),
     (["sequence", TINY, "--out", "{tmp}"], "p2p sequence: error: --out {tmp}: is a folder"),
+    (["eval", "{eval}", "--out", "{file}"], "p2p eval: error: --out {file}: exists and is not"),
 ])
 def test_an_output_path_that_cannot_be_written_is_refused_first(argv, says, tmp_path, capsys):
     names = {"file": str(tmp_path / "afile"), "tmp": str(tmp_path),
-             "job": str(tmp_path / "job.yaml")}
+             "job": str(tmp_path / "job.yaml"), "eval": str(tmp_path / "eval.yaml")}
     (tmp_path / "afile").write_text("not a folder\n")
     (tmp_path / "job.yaml").write_text(json.dumps({"items": [{"prompt": "a mug"}]}))
+    (tmp_path / "eval.yaml").write_text(json.dumps(
+        {"prompts": ["a mug"], "generators": [{"label": "a", "generator": {"name": "mesh"}}]}))
     before = sorted(tmp_path.iterdir())
     assert main([a.format(**names) for a in argv]) == 2
     err = capsys.readouterr().err

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from p2p_core.learning.config import load_eval_config, resolve
 from p2p_core.runs import new_run_dir
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
 
@@ -32,6 +33,7 @@ def run(args: argparse.Namespace) -> int:
     config = load_eval_config(args.config, environ=os.environ, overrides=args.overrides)
     config.prompt_list()  # a missing prompt file is a bad config: exit 2 before any work
     out = args.out or new_run_dir(resolve(config.out_dir, config.base_dir), "eval")
+    check_output_dir(out, "--out" if args.out else "out_dir")
     out.mkdir(parents=True, exist_ok=True)
     prefect_defaults(results_dir=out.parent / ".p2p-cache")
     from p2p_flows.eval_flow import p2p_eval

@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 
 from p2p_core.learning.config import load_train_config, resolve
+from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
 
@@ -32,6 +33,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def run(args: argparse.Namespace) -> int:
     config = load_train_config(args.config, environ=os.environ, overrides=args.overrides)
     out = args.out or resolve(config.out_dir, config.base_dir)
+    check_output_dir(out, "--out" if args.out else "out_dir")
     prefect_defaults(results_dir=out / ".p2p-cache")
     from p2p_flows.temporary_server import start_temporary_server
     from p2p_flows.train_flow import p2p_train
