@@ -13,6 +13,7 @@ from p2p_core.runs import new_run_dir
 from p2p_flows.cli.common import add_config_arguments, config_sources_of, read_config
 from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
+from p2p_flows.early_server import start_server_early, startup_timeout_s
 from p2p_flows.environment import prefect_defaults
 from p2p_flows.stages import Stages
 
@@ -32,7 +33,8 @@ def run(args: argparse.Namespace) -> int:
     config = read_config(args)
     prompt = validate_prompt(args.prompt, config.run.max_prompt_chars)
     # A wrong plugin name or param: one line, before Prefect, naming the file or --set.
-    Stages(config).check_choices(sources=config_sources_of(args))
+    stages, sources = Stages(config), config_sources_of(args)
+    stages.check_choices(names_only=True, sources=sources)
     out = args.out or Path(config.run.out_dir)
     check_output_dir(out, "--out" if args.out else "run.out_dir")  # the cache lives there too
     if args.run_dir is not None:
@@ -43,13 +45,19 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:  # made or taken in the moment since the check
         raise InputError(f"{run_dir}: cannot make the run folder ({exc.strerror})") from None
     prefect_defaults(results_dir=out / ".p2p-cache")
+    # the temporary server boots on the other core while the plugins and Prefect import
+    early = start_server_early()
+    stages.check_choices(sources=sources)  # the params too, once the plugins are imported
     if sys.stderr.isatty():
         os.environ.setdefault("P2P_PROGRESS", "1")
     from p2p_flows.prompt_flow import prompt_to_product
     from p2p_flows.runners import make_task_runner
     from p2p_flows.temporary_server import start_temporary_server
 
-    start_temporary_server()  # one that dies with this process, even by SIGKILL
+    if early is not None:
+        early.wait(startup_timeout_s())
+    else:
+        start_temporary_server()  # one that dies with this process, even by SIGKILL
 
     flow = prompt_to_product.with_options(task_runner=make_task_runner(config.run.task_runner))
     summary = flow(prompt=prompt, config=config.model_dump(mode="json"), run_dir=str(run_dir))
