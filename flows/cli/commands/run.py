@@ -39,15 +39,15 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(out, "--out" if args.out else "run.out_dir")  # the cache lives there too
     if args.run_dir is not None:
         check_output_dir(args.run_dir, "--run-dir")
+    prefect_defaults(results_dir=out / ".p2p-cache")
+    # the temporary server boots on the other core while the plugins and Prefect import
+    early = start_server_early()
+    stages.check_choices(sources=sources)  # the params too, before any folder is made
     run_dir = args.run_dir or new_run_dir(out, prompt)
     try:
         run_dir.mkdir(parents=True, exist_ok=True)
     except OSError as exc:  # made or taken in the moment since the check
         raise InputError(f"{run_dir}: cannot make the run folder ({exc.strerror})") from None
-    prefect_defaults(results_dir=out / ".p2p-cache")
-    # the temporary server boots on the other core while the plugins and Prefect import
-    early = start_server_early()
-    stages.check_choices(sources=sources)  # the params too, once the plugins are imported
     if sys.stderr.isatty():
         os.environ.setdefault("P2P_PROGRESS", "1")
     from p2p_flows.prompt_flow import prompt_to_product
