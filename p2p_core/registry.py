@@ -173,7 +173,7 @@ def validate_params(
     try:
         return params_model(cls).model_validate(params)
     except ValidationError as exc:
-        raise ConfigError(describe(exc, source, prefix=(where, "params"),
+        raise ConfigError(describe(exc, source, prefix=(*where.split("."), "params"),
                                    origins=origins)) from None
 
 
