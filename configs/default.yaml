@@ -26,11 +26,12 @@ generator: {name: procedural, params: {}}
 ranker: {name: physical, params: {}}
 stability: {name: piqp, params: {}}
 # The sequencer asks only what the GP4 cell's arms can do: a press on one stud where a brick
-# is held by one (its lever tool), pushes from below no lower than layer 7, and holds from the
-# top at least 16 studs from a press from the top (the two force sensors are 116 mm across;
-# docs/sequence.md).
+# is held by one (its lever tool), pushes from below and place-ups no lower than layer 7 (the
+# tool and its sensor come in under the brick), and holds from the top at least 16 studs from
+# a press from the top (the two force sensors are 116 mm across; docs/sequence.md).
 sequencer: {name: disassembly, params: {time_budget_s: 20.0, small_press: true,
                                         support_from_below_min_layer: 7,
+                                        place_up_min_layer: 7,
                                         top_hold_min_distance_studs: 16.0}}
 # When the sequencer finds no order, the repairer edits the design (re-tiles around the
 # bricks it cannot place, props their presses) and the sequencer judges again (docs/repair.md).

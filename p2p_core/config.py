@@ -107,7 +107,7 @@ class P2PConfig(_Strict):
     sequencer: PluginChoice | None = Field(
         default_factory=lambda: PluginChoice(name="disassembly", params={
             "time_budget_s": 20.0, "small_press": True, "support_from_below_min_layer": 7,
-            "top_hold_min_distance_studs": 16.0})
+            "place_up_min_layer": 7, "top_hold_min_distance_studs": 16.0})
     )
     # Used when the sequencer finds no order: minimal edits (re-tiling, props) that the same
     # sequencer then judges; null: a design with no order stays unbuildable.
