@@ -2,11 +2,14 @@
 designs can be planned, with the buildability loop (generator check, repair) and without it.
 
 Run: .venv/bin/python benchmarks/bench_buildable.py [--seeds 2] [--prompts N] [--every K]
-     [--start I] [--designs N] [--skip-prompts] [--skip-designs]
+     [--start I] [--designs N] [--skip-prompts] [--skip-designs] [--baseline-checkout DIR]
 
 The baseline, in the same run, is the same code with the loop off: the generator does not
 check build orders (``generator.params.buildable=false``) and there is no repairer
-(``repairer=null``); that is what the project did before. Each prompt runs as a fresh
+(``repairer=null``); that is what the project did before. With ``--baseline-checkout DIR``
+the prompts' baseline is instead the default config of another checkout (its own
+``.venv``), e.g. the previous release made with ``git worktree add``: how the code changed,
+not what the loop does. Each prompt runs as a fresh
 ``p2p run --json`` process with its own cache; each design goes through the whole chain
 (stability, sequence, [repair], allocation, motion, TPG, twin) in process.
 
@@ -25,6 +28,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -44,12 +48,21 @@ OPEN_PROMPTS = (
 BASELINE = ("generator.params.buildable=false", "repairer=null")
 
 
-def run_prompt(prompt: str, seed: int, out: Path, overrides: tuple[str, ...]) -> dict:
-    sets = [arg for item in (f"run.seed={seed}", *overrides) for arg in ("--set", item)]
+@dataclass(frozen=True)
+class Code:
+    """What a prompt runs on: a checkout, its interpreter, and config overrides."""
+
+    repo: Path = REPO
+    python: str = sys.executable
+    overrides: tuple[str, ...] = ()
+
+
+def run_prompt(prompt: str, seed: int, out: Path, code: Code) -> dict:
+    sets = [arg for item in (f"run.seed={seed}", *code.overrides) for arg in ("--set", item)]
     start = time.perf_counter()
     proc = subprocess.run(
-        [sys.executable, "-P", "-m", "p2p_flows.cli.main", "run", prompt, "--out", str(out),
-         "--json", *sets], capture_output=True, text=True, cwd=REPO,
+        [code.python, "-P", "-m", "p2p_flows.cli.main", "run", prompt, "--out", str(out),
+         "--json", *sets], capture_output=True, text=True, cwd=code.repo,
         env={**os.environ, "PREFECT_API_URL": "",
              "PREFECT_RESULTS_LOCAL_STORAGE_PATH": str(out / ".p2p-cache")})
     wall = time.perf_counter() - start
@@ -73,16 +86,18 @@ def _why(data: dict) -> str:
     return str(data.get("error") or "twin failed")[:80]
 
 
-def prompt_table(prompts: list[str], seeds: int, tmp: Path) -> None:
-    print(f"\n## prompts ({len(prompts)} x {seeds} seeds), default config")
+def prompt_table(prompts: list[str], seeds: int, tmp: Path, baseline: Code) -> None:
+    what = (" ".join(baseline.overrides) if baseline.repo == REPO
+            else f"the default config of {baseline.repo}")
+    print(f"\n## prompts ({len(prompts)} x {seeds} seeds), default config; base: {what}")
     print(f"{'prompt':<34}{'seed':>5}{'base':>6}{'new':>5}{'tried':>6}{'new s':>8}"
           f"{'base s':>8}  why not (new)")
     rows = {"base": [], "new": []}
     for prompt in prompts:
         for seed in range(seeds):
             tag = f"{len(rows['new'])}"
-            base = run_prompt(prompt, seed, tmp / f"b{tag}", BASELINE)
-            new = run_prompt(prompt, seed, tmp / f"n{tag}", ())
+            base = run_prompt(prompt, seed, tmp / f"b{tag}", baseline)
+            new = run_prompt(prompt, seed, tmp / f"n{tag}", Code())
             rows["base"].append(base)
             rows["new"].append(new)
             print(f"{prompt[:33]:<34}{seed:>5}{_yes(base['built']):>6}{_yes(new['built']):>5}"
@@ -165,7 +180,12 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=None, help="the first N designs only")
     parser.add_argument("--skip-prompts", action="store_true")
     parser.add_argument("--skip-designs", action="store_true")
+    parser.add_argument("--baseline-checkout", type=Path, default=None, metavar="DIR",
+                        help="prompts' baseline: another checkout's default config (its .venv)")
     args = parser.parse_args()
+    baseline = Code(overrides=BASELINE) if args.baseline_checkout is None else Code(
+        repo=args.baseline_checkout.resolve(),
+        python=str(args.baseline_checkout.resolve() / ".venv" / "bin" / "python"))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("PREFECT_LOGGING_LEVEL", "WARNING")  # the table, not task logs
     prompts = [*CATEGORY_PROMPTS, *OPEN_PROMPTS][args.start::args.every][:args.prompts]
@@ -174,7 +194,7 @@ def main() -> None:
         if not args.skip_designs:
             design_table(args.designs, Path(tmp))
         if not args.skip_prompts:
-            prompt_table(prompts, args.seeds, Path(tmp))
+            prompt_table(prompts, args.seeds, Path(tmp), baseline)
 
 
 if __name__ == "__main__":
