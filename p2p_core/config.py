@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -259,6 +259,61 @@ def config_sources(
 ) -> ConfigSources:
     """The :class:`ConfigSources` of :func:`build_config` called with the same layers."""
     return ConfigSources(source, apply_overrides({}, environ, overrides, set_label=set_label))
+
+
+def _leaf_origins(data: Mapping[str, Any], label: str,
+                  prefix: tuple[str, ...] = ()) -> dict[tuple[str, ...], str]:
+    """Every key path a config mapping sets (its leaves) -> ``label``."""
+    origins: dict[tuple[str, ...], str] = {}
+    for key, value in data.items():
+        path = (*prefix, str(key))
+        if isinstance(value, dict) and value:
+            origins.update(_leaf_origins(value, label, path))
+        else:
+            origins[path] = label
+    return origins
+
+
+def _set_origin(origins: dict[tuple[str, ...], str], keys: tuple[str, ...], origin: str) -> None:
+    for replaced in [k for k in origins if k[: len(keys)] == keys]:
+        del origins[replaced]  # a later layer set the whole of it
+    origins[keys] = origin
+
+
+def build_layered_config(
+    files: Sequence[tuple[str, Mapping[str, Any]]],
+    *,
+    environ: Mapping[str, str] | None = None,
+    overrides: Sequence[tuple[str, Iterable[str]]] = (),
+) -> tuple[P2PConfig, ConfigSources]:
+    """:func:`build_config` with several file layers and several groups of overrides, for a
+    command that stacks its own on a job's (``p2p batch --config F --set k=v`` under the job
+    file's ``config:`` and each item's ``set:``).
+
+    Lowest first: the defaults; ``files`` as (label, mapping), each deep-merged on the one
+    before; the environment's ``P2P__`` variables; ``overrides`` as (label, ``key=value``
+    items). A problem is blamed on the layer that set its key last (the first file for
+    anything no later layer set), here and in the returned :class:`ConfigSources`."""
+    merged = P2PConfig().model_dump(mode="json")
+    origins: dict[tuple[str, ...], str] = {}
+    source = files[0][0] if files else "defaults"
+    for n, (label, data) in enumerate(files):
+        plain = json.loads(json.dumps(dict(data)))
+        merged = _deep_merge(merged, plain)
+        if n:  # the first file is the fallback ``source``: no need to name its keys
+            for keys, origin in _leaf_origins(plain, label).items():
+                _set_origin(origins, keys, origin)
+    for n, (set_label, items) in enumerate(overrides or [("--set", ())]):
+        env = (environ or {}) if n == 0 else {}  # the variables sit under the first group
+        layers = override_layers(env, items, set_label=set_label)
+        for dotted, value, origin in layers:
+            set_dotted(merged, dotted, value, origin)
+            _set_origin(origins, tuple(dotted.split(".")), origin)
+    try:
+        config = P2PConfig.model_validate(merged)
+    except ValidationError as exc:
+        raise ConfigError(describe(exc, source, origins=origins)) from None
+    return config, ConfigSources(source, origins)
 
 
 def load_config(
