@@ -3,61 +3,61 @@
 from __future__ import annotations
 
 import contextvars
-import csv
-import io
-import json
+import logging
 import os
+import socket
+import sys
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
 from prefect import flow
 from prefect.artifacts import create_table_artifact
+from prefect.exceptions import MissingContextError
+from prefect.logging import get_run_logger
 
-from p2p_core.atomic import write_text_atomic
 from p2p_core.batch import BatchItem, BatchJob
-from p2p_core.config import ConfigSources, P2PConfig, build_config, config_sources, read_yaml
+from p2p_core.batch_config import CommandLayers, batch_config
+from p2p_core.batch_report import BatchReport, BatchTally
+from p2p_core.batch_resume import file_sha256, finished_summary, previous_rows, row_as_it_was
+from p2p_core.errors import P2PError
+from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import new_run_dir
 from p2p_flows.design_flow import run_design
 from p2p_flows.prompt_flow import run_prompt
 
-SUMMARY_COLUMNS = (
-    "id", "status", "error", "stable", "buildable", "simulated", "repaired", "run_dir",
-    "seconds",
-)
+# Set by ``p2p batch`` without --json: a line on stderr as each item ends.
+PROGRESS_ENV = "P2P_BATCH_PROGRESS"
 
 
-def _config_source(job: BatchJob, base_dir: Path) -> str:
-    return str(base_dir / job.config) if isinstance(job.config, str) else "config"
+def worker_name() -> str:
+    """Who ran an item: the host and process (the threads of one process share it)."""
+    return f"{socket.gethostname()}:{os.getpid()}"
 
 
-def item_config(job: BatchJob, base_dir: Path, item: BatchItem) -> P2PConfig:
-    """The effective config of one item: the job's config with the item's ``set``."""
-    source = _config_source(job, base_dir)
-    data = read_yaml(source) if isinstance(job.config, str) else dict(job.config or {})
-    # A problem is blamed on the config file, the item's ``set:`` or a P2P__ variable.
-    return build_config(data, environ=os.environ, overrides=item.overrides(),
-                        source=source, set_label="set")
+def _say(message: str) -> None:
+    try:
+        get_run_logger().info("batch: %s", message)
+    except MissingContextError:  # run_batch called outside a flow run
+        logging.getLogger("p2p").info("batch: %s", message)
+    if os.environ.get(PROGRESS_ENV) == "1":
+        sys.stderr.write(f"[p2p] batch {message}\n")
+        sys.stderr.flush()
 
 
-def item_sources(job: BatchJob, base_dir: Path, item: BatchItem) -> ConfigSources:
-    """Who set what in :func:`item_config`'s config, for its plugin checks."""
-    return config_sources(_config_source(job, base_dir), os.environ, item.overrides(),
-                          set_label="set")
-
-
-def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,
-              out: Path) -> dict[str, Any]:
+def _run_item(job: BatchJob, base_dir: Path, layers: CommandLayers, item: BatchItem,
+              item_id: str, out: Path) -> dict[str, Any]:
     start = time.perf_counter()
     row: dict[str, Any] = {"id": item_id, "status": "failed", "error": None, "stable": None,
                            "buildable": None, "simulated": None, "repaired": None,
-                           "run_dir": None}
+                           "run_dir": None, "worker": worker_name(), "retries": 0}
     try:
-        config = item_config(job, base_dir, item)
+        config, _ = batch_config(job, base_dir, layers, os.environ, item)
         run_dir = out / item_id
         run_dir.mkdir(parents=True, exist_ok=True)
-        row["run_dir"] = str(run_dir)
+        row["run_dir"] = item_id  # relative to the batch folder
         if item.prompt is not None:
             summary = run_prompt(config, item.prompt, run_dir)
         else:
@@ -73,34 +73,88 @@ def _run_item(job: BatchJob, base_dir: Path, item: BatchItem, item_id: str,
     return row
 
 
-def run_batch(job: BatchJob, base_dir: Path, out: Path) -> dict[str, Any]:
+def taken_as_it_was(job: BatchJob, base_dir: Path, layers: CommandLayers, item: BatchItem,
+                    item_id: str, out: Path,
+                    previous: dict[str, dict[str, Any]]) -> dict[str, Any] | None:
+    """The row of an item ``out`` already holds finished for the same config and input."""
+    try:
+        config, _ = batch_config(job, base_dir, layers, os.environ, item)
+        if item.prompt is not None:
+            prompt = validate_prompt(item.prompt, config.run.max_prompt_chars)
+            summary = finished_summary(out / item_id, config_hash=config.fingerprint(),
+                                       prompt=prompt)
+        else:
+            summary = finished_summary(out / item_id, config_hash=config.fingerprint(),
+                                       design_sha256=file_sha256(base_dir / str(item.design)))
+    except (OSError, P2PError):  # no input to compare with: the item runs and says why
+        return None
+    return None if summary is None else row_as_it_was(item_id, summary, previous.get(item_id))
+
+
+def run_batch(job: BatchJob, base_dir: Path, out: Path, layers: CommandLayers | None = None,
+              resume: bool = False) -> dict[str, Any]:
+    """Run the job's items into ``out`` (``resume``: those it does not hold finished)."""
+    layers = layers or CommandLayers()
     ids = job.item_ids()
+    report = BatchReport(out, ids)
+    previous = previous_rows(out) if resume else {}
+    todo: list[tuple[BatchItem, str]] = []
+    for item, item_id in zip(job.items, ids, strict=True):
+        row = taken_as_it_was(job, base_dir, layers, item, item_id, out, previous) \
+            if resume else None
+        if row is None:
+            todo.append((item, item_id))
+        else:
+            report.skip(row)
+    report.write()
+    if report.skipped:
+        _say(f"{len(report.skipped)} of {len(ids)} items taken from {out} as they were")
+    ended = _Ended(report, BatchTally(total=len(todo), concurrency=job.concurrency))
+
+    def run_one(item: BatchItem, item_id: str) -> None:
+        ended(_run_item(job, base_dir, layers, item, item_id, out))
+
     with ThreadPoolExecutor(max_workers=job.concurrency) as pool:
-        futures = [
-            pool.submit(contextvars.copy_context().run, _run_item, job, base_dir, item, i, out)
-            for item, i in zip(job.items, ids, strict=True)
-        ]
-        rows = [f.result() for f in futures]
-    succeeded = sum(r["status"] == "succeeded" for r in rows)
-    buildable = sum(bool(r["buildable"]) for r in rows)
-    report = {
-        "out_dir": str(out), "items": rows, "succeeded": succeeded,
-        "failed": len(rows) - succeeded,
-        "buildable_share": buildable / len(rows) if rows else 0.0,
-    }
-    write_text_atomic(out / "batch.json", json.dumps(report, indent=1) + "\n")
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=SUMMARY_COLUMNS, extrasaction="ignore")
-    writer.writeheader()
-    writer.writerows(rows)
-    write_text_atomic(out / "batch.csv", buffer.getvalue())
-    create_table_artifact(key="p2p-batch", table=rows, description="p2p batch items")
-    return report
+        futures = [pool.submit(contextvars.copy_context().run, run_one, item, item_id)
+                   for item, item_id in todo]
+        for future in as_completed(futures):
+            future.result()  # an item's own error is its row; this is the report's
+    return report.write()
+
+
+class _Ended:
+    """What is done as an item ends, one item at a time, in the thread that ran it (so
+    before that thread takes the next item): its row into the batch files, a progress line."""
+
+    def __init__(self, report: BatchReport, tally: BatchTally):
+        self.report, self.tally = report, tally
+        self.lock = threading.Lock()
+
+    def __call__(self, row: dict[str, Any]) -> None:
+        with self.lock:
+            self.report.add(row)
+            self.report.write()
+            self.tally.finish(row["status"])
+            _say(f"{self.tally.line()}: {row['id']} {row['status']} in {row['seconds']:.1f}s")
 
 
 @flow(name="p2p-batch")
-def p2p_batch(job: dict[str, Any], base_dir: str = ".", out_dir: str = "runs") -> dict[str, Any]:
-    """Run a batch job (the YAML's content as a mapping); relative paths are from base_dir."""
+def p2p_batch(job: dict[str, Any], base_dir: str = ".", out_dir: str = "runs",
+              resume_dir: str | None = None, config_file: str | None = None,
+              overrides: list[str] | None = None) -> dict[str, Any]:
+    """Run a batch job (the YAML's content as a mapping); relative paths are from base_dir.
+
+    ``resume_dir``: run into this batch folder (made if missing), skipping the items it
+    holds finished for the same config and input; ``config_file`` and ``overrides``
+    (``key=value``) lie under the job's own ``config:`` like ``--config`` and ``--set``."""
     parsed = BatchJob.model_validate(job)
-    out = new_run_dir(Path(out_dir), "batch")
-    return run_batch(parsed, Path(base_dir), out)
+    layers = CommandLayers(config_file, tuple(overrides or ()))
+    if resume_dir is not None:
+        out = Path(resume_dir)
+        out.mkdir(parents=True, exist_ok=True)
+    else:
+        out = new_run_dir(Path(out_dir), "batch")
+    report = run_batch(parsed, Path(base_dir), out, layers, resume=resume_dir is not None)
+    create_table_artifact(key="p2p-batch", table=report["items"],
+                          description="p2p batch items")
+    return report

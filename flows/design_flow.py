@@ -9,6 +9,7 @@ from prefect import flow
 
 from p2p_core.artifacts import RunSummary
 from p2p_core.atomic import sweep_stale_temp_files
+from p2p_core.batch_resume import file_sha256
 from p2p_core.config import P2PConfig, build_config
 from p2p_core.formats import load_design
 from p2p_core.runs import RunFolder, new_run_dir
@@ -20,6 +21,7 @@ from p2p_flows.stages import Stages
 
 def run_design(config: P2PConfig, design_file: Path, run_dir: Path) -> RunSummary:
     design = load_design(design_file, inventory=config.inventory).design
+    digest = file_sha256(design_file)  # what a batch resume compares, not the path
     sweep_stale_temp_files(run_dir)  # what a killed run into this folder left half-written
     folder = RunFolder(run_dir)
     folder.design("best", design, "best")
@@ -32,7 +34,8 @@ def run_design(config: P2PConfig, design_file: Path, run_dir: Path) -> RunSummar
     times = dict(chain.times_s)
     times["total"] = sum(times.values())
     summary = RunSummary(
-        run_dir=str(run_dir), design_file=str(design_file), seed=config.run.seed,
+        run_dir=str(run_dir), design_file=str(design_file), design_sha256=digest,
+        seed=config.run.seed,
         config_hash=config.fingerprint(), status="completed", best=0,
         stable=chain.stable, buildable=chain.buildable, simulated=chain.simulated,
         repaired=chain.repaired, files=folder.files, times_s=times,

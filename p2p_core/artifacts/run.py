@@ -21,6 +21,9 @@ class RunSummary(Artifact):
     run_dir: str
     prompt: str | None = None
     design_file: str | None = None
+    design_sha256: str | None = Field(default=None, description="sha256 of the design file's "
+                                      "bytes the run started from (a batch resume runs an "
+                                      "edited file again)")
     seed: int = 0
     config_hash: str = ""
     status: Literal["completed", "failed", "partial"]

@@ -118,7 +118,7 @@ def test_a_design_item_with_no_order_is_repaired_and_says_so(prefect_api_url, tm
     report = result.json()
     rows = {row["id"]: row for row in report["items"]}
     assert rows["faucet"]["repaired"] is True and rows["tower"]["repaired"] is False
-    faucet = Path(rows["faucet"]["run_dir"])
+    faucet = Path(report["out_dir"]) / rows["faucet"]["run_dir"]  # relative to the batch
     assert (faucet / "repair.json").exists() and (faucet / "repaired.json").exists()
     with (Path(report["out_dir"]) / "batch.csv").open() as handle:
         assert {r["id"]: r["repaired"] for r in csv.DictReader(handle)} == {

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
+from typing import Any
 
 from p2p_core.batch import BatchJob, load_batch_job
+from p2p_core.batch_config import CommandLayers, batch_config
 from p2p_core.config import ConfigSources
 from p2p_core.errors import InputError
+from p2p_flows.cli.common import add_config_arguments
 from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.environment import prefect_defaults
@@ -16,22 +20,32 @@ from p2p_flows.environment import prefect_defaults
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser("batch", help="run a YAML batch job of prompts and designs")
     parser.add_argument("job", type=Path)
-    parser.add_argument("--out", type=Path, default=Path("runs"), help="parent folder")
+    add_config_arguments(parser)
+    parser.add_argument("--out", type=Path, default=None,
+                        help="parent of the batch folder and of its cache (default: runs, "
+                        "or the parent of --resume DIR)")
+    parser.add_argument("--resume", type=Path, default=None, metavar="DIR",
+                        help="run into this batch folder (made if missing), skipping the "
+                        "items it holds finished for the same config and input")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     parser.set_defaults(func=run)
 
 
-def check_items(job: BatchJob, path: Path) -> None:
+def check_items(job: BatchJob, path: Path, layers: CommandLayers | None = None) -> None:
     """Every item's config builds and names installed plugins with valid params, before
     any item runs (an invalid job exits 2, naming the item)."""
-    from p2p_flows.batch_flow import item_config, item_sources
     from p2p_flows.stages import Stages
 
+    layers = layers or CommandLayers()
+    try:  # a wrong --config, --set or job config: are every item's, said once
+        batch_config(job, path.parent, layers, os.environ)
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
     items: list[tuple[str, Stages, ConfigSources]] = []
     for item, item_id in zip(job.items, job.item_ids(), strict=True):
         try:
-            items.append((item_id, Stages(item_config(job, path.parent, item)),
-                          item_sources(job, path.parent, item)))
+            config, sources = batch_config(job, path.parent, layers, os.environ, item)
+            items.append((item_id, Stages(config), sources))
         except InputError as exc:
             raise InputError(f"{path}: item {item_id}: {exc}") from None
     for names_only in (True, False):  # every name before any plugin is imported
@@ -42,21 +56,37 @@ def check_items(job: BatchJob, path: Path) -> None:
                 raise InputError(f"{path}: item {item_id}: {exc}") from None
 
 
+def _human(report: dict[str, Any]) -> str:
+    skipped = set(report["skipped"])
+    lines = [f"{r['id']}: {r['status']}" + (f" ({r['error']})" if r["error"] else "")
+             + (" (taken as it was)" if r["id"] in skipped else "")
+             for r in report["items"]]
+    lines.append(f"{report['succeeded']} succeeded, {report['failed']} failed"
+                 + (f" ({len(skipped)} taken from the folder as they were)" if skipped else "")
+                 + f"; robot-buildable {report['buildable_share']:.0%}; "
+                 f"report in {report['out_dir']}")
+    return "\n".join(lines)
+
+
 def run(args: argparse.Namespace) -> int:
     job = load_batch_job(args.job)
-    check_output_dir(args.out, "--out")
-    prefect_defaults(results_dir=args.out / ".p2p-cache")
-    from p2p_flows.batch_flow import p2p_batch
-
-    check_items(job, args.job)
+    layers = CommandLayers(str(args.config) if args.config is not None else None,
+                           tuple(args.overrides))
+    if args.resume is not None:
+        check_output_dir(args.resume, "--resume")
+    out = args.out or (args.resume.parent if args.resume is not None else Path("runs"))
+    check_output_dir(out, "--out" if args.out else "")  # the cache lives there
+    prefect_defaults(results_dir=out / ".p2p-cache")
+    check_items(job, args.job, layers)
+    from p2p_flows.batch_flow import PROGRESS_ENV, p2p_batch
     from p2p_flows.temporary_server import start_temporary_server
 
     start_temporary_server()  # one that dies with this process, even by SIGKILL
+    if not args.json:  # a line on stderr as each item ends; stdout stays the report
+        os.environ.setdefault(PROGRESS_ENV, "1")
     report = p2p_batch(job=job.model_dump(mode="json"), base_dir=str(args.job.parent),
-                       out_dir=str(args.out))
-    lines = [f"{r['id']}: {r['status']}" + (f" ({r['error']})" if r["error"] else "")
-             for r in report["items"]]
-    lines.append(f"{report['succeeded']} succeeded, {report['failed']} failed; "
-                 f"robot-buildable {report['buildable_share']:.0%}; report in {report['out_dir']}")
-    emit(report, as_json=args.json, human="\n".join(lines))
+                       out_dir=str(out),
+                       resume_dir=str(args.resume) if args.resume is not None else None,
+                       config_file=layers.config_file, overrides=list(layers.overrides))
+    emit(report, as_json=args.json, human=_human(report))
     return 0 if report["failed"] == 0 else 1
