@@ -13,28 +13,39 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from prefect import flow
+from prefect import flow, task
 from prefect.artifacts import create_table_artifact
+from prefect.cache_policies import NO_CACHE
 from prefect.exceptions import MissingContextError
+from prefect.futures import as_completed as prefect_as_completed
 from prefect.logging import get_run_logger
 
 from p2p_core.batch import BatchItem, BatchJob
 from p2p_core.batch_config import CommandLayers, batch_config
 from p2p_core.batch_report import BatchReport, BatchTally
 from p2p_core.batch_resume import file_sha256, finished_summary, previous_rows, row_as_it_was
+from p2p_core.config import TaskRunnerSettings
 from p2p_core.errors import P2PError
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import new_run_dir
 from p2p_flows.design_flow import run_design
 from p2p_flows.prompt_flow import run_prompt
+from p2p_flows.runners import make_task_runner
 
 # Set by ``p2p batch`` without --json: a line on stderr as each item ends.
 PROGRESS_ENV = "P2P_BATCH_PROGRESS"
 
 
 def worker_name() -> str:
-    """Who ran an item: the host and process (the threads of one process share it)."""
-    return f"{socket.gethostname()}:{os.getpid()}"
+    """Who ran an item: the host and process (the threads of one process share it), and
+    on a Dask cluster the worker's name too."""
+    here = f"{socket.gethostname()}:{os.getpid()}"
+    try:
+        from distributed import get_worker
+
+        return f"dask {get_worker().name} {here}"
+    except (ImportError, ValueError):  # not installed, or not on a Dask worker
+        return here
 
 
 def _say(message: str) -> None:
@@ -114,12 +125,46 @@ def run_batch(job: BatchJob, base_dir: Path, out: Path, layers: CommandLayers | 
     def run_one(item: BatchItem, item_id: str) -> None:
         ended(_run_item(job, base_dir, layers, item, item_id, out))
 
+    runner = batch_config(job, base_dir, layers, os.environ)[0].run.task_runner
+    if runner.kind == "dask" and todo:
+        _on_dask(runner, todo, job, base_dir, layers, out, ended)
+        return report.write()
     with ThreadPoolExecutor(max_workers=job.concurrency) as pool:
         futures = [pool.submit(contextvars.copy_context().run, run_one, item, item_id)
                    for item, item_id in todo]
         for future in as_completed(futures):
             future.result()  # an item's own error is its row; this is the report's
     return report.write()
+
+
+@task(name="batch-item", cache_policy=NO_CACHE, persist_result=False)
+def batch_item(job: BatchJob, base_dir: Path, layers: CommandLayers, item: BatchItem,
+               item_id: str, out: Path) -> dict[str, Any]:
+    """One item as a task of its own, for a task runner that spreads them over machines.
+    Never cached: whether an item has run is the batch folder's to say (a resume)."""
+    return _run_item(job, base_dir, layers, item, item_id, out)
+
+
+def _on_dask(runner: TaskRunnerSettings, todo: list[tuple[BatchItem, str]], job: BatchJob,
+             base_dir: Path, layers: CommandLayers, out: Path, ended: _Ended) -> None:
+    """The items as tasks on a Dask cluster (``run.task_runner``: an address, or a local
+    one of ``max_workers`` workers); the stages of each run in its worker's threads."""
+    with make_task_runner(runner) as dask_runner:
+        futures = {
+            dask_runner.submit(batch_item, {"job": job, "base_dir": base_dir,
+                                            "layers": layers, "item": item,
+                                            "item_id": item_id, "out": out}): item_id
+            for item, item_id in todo
+        }
+        for future in prefect_as_completed(list(futures)):
+            try:
+                row = future.result()
+            except Exception as exc:  # the task itself was lost (its worker, the cluster)
+                row = {"id": futures[future], "status": "failed", "buildable": None,
+                       "error": f"{exc.__class__.__name__}: {exc}".splitlines()[0],
+                       "run_dir": futures[future], "seconds": None, "worker": None,
+                       "retries": 0}
+            ended(row)
 
 
 class _Ended:
@@ -135,7 +180,8 @@ class _Ended:
             self.report.add(row)
             self.report.write()
             self.tally.finish(row["status"])
-            _say(f"{self.tally.line()}: {row['id']} {row['status']} in {row['seconds']:.1f}s")
+            took = f" in {row['seconds']:.1f}s" if row["seconds"] is not None else ""
+            _say(f"{self.tally.line()}: {row['id']} {row['status']}{took}")
 
 
 @flow(name="p2p-batch")

@@ -56,6 +56,25 @@ def check_items(job: BatchJob, path: Path, layers: CommandLayers | None = None) 
                 raise InputError(f"{path}: item {item_id}: {exc}") from None
 
 
+def check_runner(job: BatchJob, path: Path, layers: CommandLayers) -> None:
+    """A Dask scheduler the items are to go to answers, before any item runs."""
+    settings = batch_config(job, path.parent, layers, os.environ)[0].run.task_runner
+    if settings.kind != "dask":
+        return
+    from p2p_flows.runners import make_task_runner
+
+    make_task_runner(settings)  # prefect-dask not installed: one line
+    if settings.dask_address is None:
+        return  # a local cluster is started
+    from distributed import Client
+
+    try:
+        Client(settings.dask_address, timeout=5).close()
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"run.task_runner.dask_address {settings.dask_address}: no Dask "
+                         f"scheduler answers there ({exc.__class__.__name__})") from None
+
+
 def _human(report: dict[str, Any]) -> str:
     skipped = set(report["skipped"])
     lines = [f"{r['id']}: {r['status']}" + (f" ({r['error']})" if r["error"] else "")
@@ -78,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(out, "--out" if args.out else "")  # the cache lives there
     prefect_defaults(results_dir=out / ".p2p-cache")
     check_items(job, args.job, layers)
+    check_runner(job, args.job, layers)
     from p2p_flows.batch_flow import PROGRESS_ENV, p2p_batch
     from p2p_flows.temporary_server import start_temporary_server
 
