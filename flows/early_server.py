@@ -60,6 +60,10 @@ class EarlyServer:
         raise RuntimeError(f"Prefect's temporary server did not answer within {timeout_s:g} s "
                            "(PREFECT_SERVER_EPHEMERAL_STARTUP_TIMEOUT_SECONDS)")
 
+    def processes(self) -> list[subprocess.Popen[bytes]]:
+        """The server's and its watchdog's, to stop on an interrupt."""
+        return [self.process, self.watchdog]
+
     def stop(self) -> None:
         if self.process.poll() is None:
             self.process.terminate()

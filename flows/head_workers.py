@@ -12,6 +12,7 @@ parent runs threads).
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import threading
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
@@ -19,6 +20,7 @@ from typing import TYPE_CHECKING
 
 from p2p_core.artifacts import Candidate
 from p2p_core.config import P2PConfig
+from p2p_flows.interrupt import leave_interrupts_to_parent, sigint_blocked, signal_tree
 
 if TYPE_CHECKING:
     from p2p_flows.stages import Stages
@@ -30,6 +32,7 @@ _WORKER: dict[str, Stages] = {}
 def _init_worker(config: P2PConfig) -> None:
     from p2p_flows.stages import Stages
 
+    leave_interrupts_to_parent()  # a Ctrl-C is the parent's to handle: it ends the workers
     _WORKER["stages"] = Stages(config)
 
 
@@ -51,7 +54,26 @@ class HeadWorkers:
 
     def generate(self, prompt: str, seed: int, may_check: Callable[[], bool]) -> Candidate:
         with self._free:
-            return self._pool.submit(_generate, prompt, seed, may_check()).result()
+            # a worker is started by the submit that needs it; one that a Ctrl-C reaches
+            # before its initializer has it ignore them would print a traceback: it starts
+            # with SIGINT blocked (the mask is inherited), and the initializer unblocks it
+            with sigint_blocked():
+                future = self._pool.submit(_generate, prompt, seed, may_check())
+            return future.result()
 
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def abandon(self, terminate: bool) -> None:
+        """Stop on an interrupt or error without waiting for the heads being made (close()
+        would wait for each, seconds of a build-order check). ``terminate``: drop the heads
+        not started and end the worker processes now, which fails their heads' tasks (errors
+        Prefect logs, unless an interrupt guard silenced logging first)."""
+        # the pool's own processes (private; Python 3.14 has terminate_workers()): the
+        # mapping, before shutdown() forgets it, read after shutdown() has waited for a
+        # worker being started at this moment
+        workers = getattr(self._pool, "_processes", None) or {}
+        self._pool.shutdown(wait=False, cancel_futures=terminate)
+        for process in list(workers.values()) if terminate else ():
+            if process.is_alive():
+                signal_tree(process.pid, signal.SIGTERM)

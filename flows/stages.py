@@ -133,9 +133,15 @@ class Stages:
             self._head_workers = HeadWorkers(self.config, workers)
             try:
                 yield
-            finally:
+            except BaseException as exc:  # an interrupt above all: heads are not waited for
                 pool, self._head_workers = self._head_workers, None
-                pool.close()
+                # a Ctrl-C ends the workers here; anything else (Prefect's TerminationSignal
+                # for a SIGTERM) leaves them to the interrupt guard, which silences the
+                # errors their heads' tasks then log before it ends them
+                pool.abandon(terminate=isinstance(exc, KeyboardInterrupt))
+                raise
+            pool, self._head_workers = self._head_workers, None
+            pool.close()
         finally:
             self._check_budget = None
 

@@ -27,19 +27,20 @@ def uses_temporary_server() -> bool:
     return not PREFECT_API_URL.value() and bool(PREFECT_SERVER_EPHEMERAL_ENABLED.value())
 
 
-def start_temporary_server() -> None:
-    """Start Prefect's temporary server now, watched, where this process would use one.
+def start_temporary_server() -> list[subprocess.Popen[bytes]]:
+    """Start Prefect's temporary server now, watched, where this process would use one;
+    returns the server's and the watchdog's processes (to stop on an interrupt).
 
     Call it before anything reaches the Prefect API (flows do on their first call); it does
     nothing with ``PREFECT_API_URL`` set or when the server is already running.
     """
     if not uses_temporary_server():
-        return
+        return []
     from prefect.server.api.server import SubprocessASGIServer
 
     server = SubprocessASGIServer()  # Prefect's one instance: its clients find it started
     if server.running:
-        return
+        return []
     watchdog = subprocess.Popen(
         [sys.executable, "-P", "-m", "p2p_flows.server_watchdog", str(os.getpid())],
         stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -55,6 +56,8 @@ def start_temporary_server() -> None:
     finally:
         started.set()
         reporter.join()
+    process = server.server_process
+    return [watchdog] if process is None else [process, watchdog]
 
 
 def _report(server: Any, watchdog: subprocess.Popen[bytes], started: threading.Event) -> None:

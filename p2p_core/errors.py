@@ -14,6 +14,9 @@ artifacts, never exceptions. Exceptions are for real errors::
     │   └── SolverError           a numerical solver crashed (not: "no solution")
     └── CacheEntryError           a stored stage result that is not a valid p2p artifact
 
+    RunInterrupted                Ctrl-C or SIGTERM: a KeyboardInterrupt, so that no
+                                  ``except Exception`` on its way up catches it
+
 Every message is one line that names what failed.
 """
 
@@ -96,3 +99,17 @@ class SolverError(StageError):
 class CacheEntryError(P2PError):
     """A stored stage result that is not a valid p2p artifact: it is never loaded, and the
     stage is computed again."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """The user stopped a run (a signal). Not a P2PError: a KeyboardInterrupt passes every
+    ``except Exception`` (a failing head, a failing stage) on its way to the command line,
+    which exits with 128 + the signal's number (130 for Ctrl-C, 143 for SIGTERM)."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(f"interrupted by signal {signum}")
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum

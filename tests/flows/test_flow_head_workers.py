@@ -3,8 +3,12 @@ task runner's threads, and a bad input comes back as the same error."""
 
 from __future__ import annotations
 
+import contextlib
+import multiprocessing
 import os
 import pickle
+import threading
+import time
 
 import pytest
 
@@ -93,3 +97,30 @@ def test_a_head_after_the_spent_budget_keeps_its_design_unchecked(processes: boo
     assert any("not checked" in w for w in second.warnings)
     with stages.head_workers(2):  # a new stage: a new budget
         assert stages.generate("a small table", 1).build_order is not None
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: heads stay in threads")
+def test_a_ctrl_c_during_the_heads_does_not_wait_for_them() -> None:
+    stages = Stages(load_config(None, overrides=["run.heads=2"]))  # a build-order check each
+    before = {process.pid for process in multiprocessing.active_children()}
+    began = time.monotonic()
+    with pytest.raises(KeyboardInterrupt), stages.head_workers(2):
+        heads = [threading.Thread(target=_quietly, args=(stages, seed), daemon=True)
+                 for seed in (0, 1)]
+        for head in heads:
+            head.start()
+        time.sleep(1.0)  # the workers are making their heads
+        workers = [p for p in multiprocessing.active_children() if p.pid not in before]
+        raise KeyboardInterrupt
+    assert time.monotonic() - began < 4  # a head with its check takes longer
+    assert len(workers) == 2 and all(_ended(process) for process in workers)
+
+
+def _quietly(stages: Stages, seed: int) -> None:
+    with contextlib.suppress(Exception):  # the worker it was given was ended
+        stages.generate("a small table", seed)
+
+
+def _ended(process: multiprocessing.process.BaseProcess) -> bool:
+    process.join(timeout=3)
+    return not process.is_alive()

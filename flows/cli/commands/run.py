@@ -15,6 +15,7 @@ from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.early_server import start_server_early, startup_timeout_s
 from p2p_flows.environment import prefect_defaults
+from p2p_flows.interrupt import InterruptGuard
 from p2p_flows.stages import Stages
 
 
@@ -39,28 +40,37 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(out, "--out" if args.out else "run.out_dir")  # the cache lives there too
     if args.run_dir is not None:
         check_output_dir(args.run_dir, "--run-dir")
-    prefect_defaults(results_dir=out / ".p2p-cache")
+    cache = out / ".p2p-cache"
+    prefect_defaults(results_dir=cache)
     # the temporary server boots on the other core while the plugins and Prefect import
     early = start_server_early()
-    stages.check_choices(sources=sources)  # the params too, before any folder is made
-    run_dir = args.run_dir or new_run_dir(out, prompt)
-    try:
-        run_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:  # made or taken in the moment since the check
-        raise InputError(f"{run_dir}: cannot make the run folder ({exc.strerror})") from None
-    if sys.stderr.isatty():
-        os.environ.setdefault("P2P_PROGRESS", "1")
-    from p2p_flows.prompt_flow import prompt_to_product
-    from p2p_flows.runners import make_task_runner
-    from p2p_flows.temporary_server import start_temporary_server
+    servers = early.processes() if early is not None else []
+    # Ctrl-C / SIGTERM from here on: stopped in seconds, the server with it, exit 130 / 143
+    with InterruptGuard(lambda: servers, message=lambda signal: (
+            f"p2p run: interrupted ({signal}); the stages that finished are kept in "
+            f"{cache}, and the same command picks up from them")):
+        stages.check_choices(sources=sources)  # the params too, before any folder is made
+        run_dir = args.run_dir or new_run_dir(out, prompt)
+        try:
+            run_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:  # made or taken in the moment since the check
+            raise InputError(f"{run_dir}: cannot make the run folder ({exc.strerror})"
+                             ) from None
+        if sys.stderr.isatty():
+            os.environ.setdefault("P2P_PROGRESS", "1")
+        from p2p_flows.prompt_flow import prompt_to_product
+        from p2p_flows.runners import make_task_runner
+        from p2p_flows.temporary_server import start_temporary_server
 
-    if early is not None:
-        early.wait(startup_timeout_s())
-    else:
-        start_temporary_server()  # one that dies with this process, even by SIGKILL
+        if early is not None:
+            early.wait(startup_timeout_s())
+        else:  # one that dies with this process, even by SIGKILL
+            servers.extend(start_temporary_server())
 
-    flow = prompt_to_product.with_options(task_runner=make_task_runner(config.run.task_runner))
-    summary = flow(prompt=prompt, config=config.model_dump(mode="json"), run_dir=str(run_dir))
+        flow = prompt_to_product.with_options(
+            task_runner=make_task_runner(config.run.task_runner))
+        summary = flow(prompt=prompt, config=config.model_dump(mode="json"),
+                       run_dir=str(run_dir))
     keys = ("run_dir", "status", "best", "buildable", "simulated", "repaired", "times_s",
             "fallbacks", "error", "flow_run_id")
     data = {k: summary.get(k) for k in keys}
