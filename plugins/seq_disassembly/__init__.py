@@ -69,6 +69,11 @@ class DisassemblyParams(BaseModel):
         description="lowest layer a brick may be pressed up into place from below (0: any); "
                     "the placing tool and its sensor come in under the brick as a support "
                     "arm does")
+    recheck_budget_s: float = Field(
+        default=5.0, gt=0,
+        description="search time for a design given with an order that was not found (the "
+                    "generator's check already searched it under these rules or stricter ones, "
+                    "and edited it): such a candidate fails in this, not time_budget_s")
     replay_workers: int = Field(
         default=2, ge=1, le=64,
         description="processes answering the stability questions of a given order's "
@@ -122,12 +127,23 @@ class DisassemblySequencer:
         given: AssemblySequence | None = None,
     ) -> AssemblySequence:
         """An order for ``design``: ``given`` (one found while the design was made) when it
-        replays under these rules, else one searched for."""
+        replays under these rules, else one searched for; where ``given`` says the
+        generator found none, only a re-check of ``recheck_budget_s``."""
         if given is not None and given.found:
             replayed = self.replay(design, given, stability)
             if replayed is not None:
                 return replayed
-        return sequence_design(design, stability, seed, self.settings(), sequencer=self.name)
+        if given is None or given.found:
+            return sequence_design(design, stability, seed, self.settings(),
+                                   sequencer=self.name)
+        budget = self.params.recheck_budget_s
+        found = sequence_design(design, stability, seed, self.quick_check(budget).settings(),
+                                sequencer=self.name)
+        if found.found:
+            return found
+        return found.model_copy(update={
+            "reason": f"{found.reason} (a {budget:g} s re-check: the generator's own check "
+                      "had found no order for this design)"})
 
     def replay(self, design: BrickDesign, given: AssemblySequence,
                stability: StabilityChecker) -> AssemblySequence | None:

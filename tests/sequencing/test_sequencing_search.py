@@ -217,3 +217,28 @@ def test_a_replay_answered_by_two_processes_finds_what_one_finds() -> None:
         assert one.evaluations > 32
     assert not replay_sequence(wall, backwards, FakeLeverStability(), batch=True,
                                workers=2).ok
+
+
+def test_a_design_whose_generator_found_no_order_gets_a_short_recheck(monkeypatch) -> None:
+    import p2p_plugins.seq_disassembly as plugin_module
+    from p2p_plugins.seq_disassembly import DisassemblySequencer
+
+    budgets = []
+    real = plugin_module.sequence_design
+
+    def spy(*args, **kwargs):
+        budgets.append(args[3].time_budget_s)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(plugin_module, "sequence_design", spy)
+    sequencer = DisassemblySequencer(DisassemblySequencer.Params(time_budget_s=20,
+                                                                 recheck_budget_s=3))
+    none_found = AssemblySequence(found=False, reason="time budget ran out")
+    # an order the generator missed is still found by the re-check
+    assert sequencer.sequence(TOWER, FakeLeverStability(), 0, given=none_found).found
+    sealed = design((2, 4, 0, 0, 0), (2, 2, 0, 0, 1), (2, 4, 0, 0, 2), (2, 2, 0, 2, 1),
+                    fixed=(0, 2))
+    again = sequencer.sequence(sealed, FakeLeverStability(), 0, given=none_found)
+    assert not again.found and "re-check" in again.reason and again.unplaceable
+    sequencer.sequence(TOWER, FakeLeverStability(), 0)  # no order given: the full search
+    assert budgets == [3, 3, 20]
