@@ -22,6 +22,8 @@ def prefect_defaults(
     data = user_data_dir()
     env.setdefault("PREFECT_HOME", str(data / "prefect"))
     env.setdefault("PREFECT_SERVER_ANALYTICS_ENABLED", "false")
+    # the variable Prefect's client reads for its telemetry (and its first-run notice)
+    env.setdefault("DO_NOT_TRACK", "1")
     env.setdefault("PREFECT_SERVER_EPHEMERAL_STARTUP_TIMEOUT_SECONDS", "90")
     env.setdefault("PREFECT_LOGGING_LEVEL", "WARNING")
     # the ephemeral server logs harmless tracebacks when it stops with events in flight

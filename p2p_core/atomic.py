@@ -21,11 +21,33 @@ TEMP_NAME = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
 STALE_AFTER_S = 30.0
 
 
+def current_umask() -> int:
+    """The process's umask, read without changing it where Linux tells (``/proc``): the
+    only way to ask, ``os.umask``, sets one, and another thread creating a file meanwhile
+    would get it."""
+    try:
+        with open("/proc/self/status", encoding="ascii", errors="replace") as status:
+            for line in status:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    # elsewhere: set the strictest mask for the moment it takes (a file another thread makes
+    # then is private, as mkstemp's are), and put the real one back
+    mask = os.umask(0o077)
+    os.umask(mask)
+    return mask
+
+
 def write_bytes_atomic(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` by a temp file and a rename, with the mode a plain write
+    would give (0666 less the umask; mkstemp's own is 0600, private to the user)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     # the name TEMP_NAME knows (sweep_stale_temp_files): keep the two in step
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        if hasattr(os, "fchmod"):
+            os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()

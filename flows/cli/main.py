@@ -36,17 +36,44 @@ COMMANDS = (
 )
 
 
+EXAMPLES = """\
+examples:
+  p2p run "a small table"                       prompt to product: designs, plan, twin
+  p2p run "a red chair" --set run.heads=4 --json
+  p2p info design.ldr                           bricks, extent, parts list
+  p2p convert design.txt design.ldr             between .txt .ldr .mpd .json (.xml out)
+  p2p stability design.json --json              does it stand? per-brick scores
+  p2p plan design.json --out plans/             sequence, allocation, motions, TPG
+  p2p batch job.yaml --out runs/                many prompts or designs
+  p2p check-config configs/default.yaml
+
+'p2p COMMAND --help' tells more of each command. Exit codes: 0 ok, 1 a failure or an
+internal error, 2 bad input (one line on stderr), 130 / 143 interrupted (Ctrl-C / SIGTERM).
+"""
+
+
+def version() -> str:
+    """The installed distribution's version (its metadata, not a constant to keep in step)."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as installed
+
+    try:
+        return installed("prompt-to-product")
+    except PackageNotFoundError:  # run from a checkout that was never installed
+        return "unknown (not installed)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
-        prog="p2p", description="Prompt-to-Product: from a sentence to a brick assembly."
+        prog="p2p", description="Prompt-to-Product: from a sentence to a brick assembly.",
+        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"p2p {version()}")
     parser.add_argument("--verbose", action="store_true", help="show tracebacks on errors")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMANDS:
         importlib.import_module(f"p2p_flows.cli.commands.{name}").register(sub)
     return parser
-
-
 
 
 def main(argv: Sequence[str] | None = None) -> int:
