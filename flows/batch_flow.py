@@ -23,7 +23,14 @@ from prefect.logging import get_run_logger
 from p2p_core.batch import BatchItem, BatchJob
 from p2p_core.batch_config import CommandLayers, batch_config
 from p2p_core.batch_report import BatchReport, BatchTally
-from p2p_core.batch_resume import file_sha256, finished_summary, previous_rows, row_as_it_was
+from p2p_core.batch_resume import (
+    begin_attempt,
+    clear_attempts,
+    file_sha256,
+    finished_summary,
+    previous_rows,
+    row_as_it_was,
+)
 from p2p_core.config import TaskRunnerSettings
 from p2p_core.errors import P2PError
 from p2p_core.generation.prompt import validate_prompt
@@ -69,6 +76,7 @@ def _run_item(job: BatchJob, base_dir: Path, layers: CommandLayers, item: BatchI
         run_dir = out / item_id
         run_dir.mkdir(parents=True, exist_ok=True)
         row["run_dir"] = item_id  # relative to the batch folder
+        row["retries"] = begin_attempt(run_dir, row["worker"])
         if item.prompt is not None:
             summary = run_prompt(config, item.prompt, run_dir)
         else:
@@ -120,6 +128,8 @@ def run_batch(job: BatchJob, base_dir: Path, out: Path, layers: CommandLayers | 
     report.write()
     if report.skipped:
         _say(f"{len(report.skipped)} of {len(ids)} items taken from {out} as they were")
+    for _, item_id in todo:
+        clear_attempts(out / item_id)
     ended = _Ended(report, BatchTally(total=len(todo), concurrency=job.concurrency))
 
     def run_one(item: BatchItem, item_id: str) -> None:

@@ -10,10 +10,12 @@ one, another config, another input) runs again into the same folder.
 from __future__ import annotations
 
 import hashlib
+import json
 from pathlib import Path
 from typing import Any
 
 from p2p_core.artifacts import RunSummary
+from p2p_core.atomic import write_text_atomic
 from p2p_core.bounded import loads_json, read_regular_file
 from p2p_core.errors import P2PError
 
@@ -74,3 +76,25 @@ def row_as_it_was(item_id: str, summary: RunSummary,
         if isinstance(value, kinds) and not isinstance(value, bool):
             row[key] = value
     return row
+
+
+# An item's attempts in this batch run, in its run folder: a task that is run again after
+# its worker was lost (Dask reschedules it) finds the count its first attempt left there.
+ATTEMPT_FILE = ".p2p-attempt.json"
+
+
+def clear_attempts(run_dir: Path) -> None:
+    """Before an item is sent out: no attempt of this batch run has begun."""
+    (run_dir / ATTEMPT_FILE).unlink(missing_ok=True)
+
+
+def begin_attempt(run_dir: Path, worker: str) -> int:
+    """Record that ``worker`` begins an attempt at the item; returns the retries before it."""
+    path = run_dir / ATTEMPT_FILE
+    try:
+        earlier = loads_json(read_regular_file(path, 4096).decode(), source=str(path))
+        attempt = int(earlier["attempt"]) + 1 if isinstance(earlier, dict) else 1
+    except (OSError, UnicodeDecodeError, P2PError, KeyError, TypeError, ValueError):
+        attempt = 1  # none yet (or unreadable: counted as the first)
+    write_text_atomic(path, json.dumps({"attempt": attempt, "worker": worker}) + "\n")
+    return attempt - 1

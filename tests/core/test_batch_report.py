@@ -99,3 +99,17 @@ def test_an_item_taken_keeps_its_earlier_row(tmp_path):
     assert previous_rows(tmp_path)["p"]["worker"] == "host:1"
     (tmp_path / "batch.json").write_text("[1, 2")
     assert previous_rows(tmp_path) == {}
+
+
+def test_an_attempt_after_a_lost_one_counts_as_a_retry(tmp_path):
+    from p2p_core.batch_resume import ATTEMPT_FILE, begin_attempt, clear_attempts
+
+    clear_attempts(tmp_path / "not-made-yet")
+    assert begin_attempt(tmp_path, "host:1") == 0
+    assert begin_attempt(tmp_path, "host:2") == 1  # the first one's worker was lost
+    assert json.loads((tmp_path / ATTEMPT_FILE).read_text()) == {"attempt": 2,
+                                                                 "worker": "host:2"}
+    clear_attempts(tmp_path)  # a new batch run (a resume) counts from the start
+    assert begin_attempt(tmp_path, "host:3") == 0
+    (tmp_path / ATTEMPT_FILE).write_text("{half")
+    assert begin_attempt(tmp_path, "host:4") == 0

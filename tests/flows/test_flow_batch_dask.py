@@ -4,12 +4,17 @@ that does not answer refused before any item runs."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
 
-from p2p_test_support import run_cli, structure_path
+from p2p_test_support import REPO, run_cli, structure_path
 
 pytestmark = pytest.mark.slow
 
@@ -52,3 +57,54 @@ def test_a_scheduler_that_does_not_answer_is_refused_before_any_item_runs(tmp_pa
     assert last.startswith("p2p batch: error: run.task_runner.dask_address tcp://127.0.0.1:9")
     assert "Traceback" not in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def start(*args: str, env: dict[str, str]) -> subprocess.Popen[str]:
+    return subprocess.Popen([str(REPO / ".venv" / "bin" / "dask"), *args], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            text=True, start_new_session=True)
+
+
+def test_an_item_whose_worker_is_killed_is_retried_on_another(prefect_api_url, tmp_path):
+    env = {**os.environ, "PREFECT_API_URL": prefect_api_url}
+    address = tmp_path / "scheduler.json"
+    procs = [start("scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                   "--scheduler-file", str(address), env=env)]
+    try:
+        for _ in range(2):  # as on two machines: one worker process each, one thread
+            procs.append(start("worker", "--scheduler-file", str(address), "--nthreads", "1",
+                               "--no-nanny", "--no-dashboard", env=env))
+        from distributed import Client
+
+        deadline = time.monotonic() + 60
+        while not address.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        with Client(scheduler_file=str(address), timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+            scheduler = client.scheduler.address
+        job = {"config": {"sequencer": None, "motion_planner": None},
+               "items": [{"id": "victim", "prompt": "a small stool", "set": {"run.heads": 2}}]}
+        (tmp_path / "job.yaml").write_text(json.dumps(job))
+        batch = tmp_path / "batch"
+        run = subprocess.Popen(
+            [sys.executable, "-P", "-m", "p2p_flows.cli.main", "batch", str(tmp_path / "job.yaml"),
+             "--resume", str(batch), "--json", "--set", "run.task_runner.kind=dask",
+             "--set", f"run.task_runner.dask_address={scheduler}"],
+            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        attempt = batch / "victim" / ".p2p-attempt.json"
+        deadline = time.monotonic() + 240
+        while not attempt.exists():
+            assert run.poll() is None and time.monotonic() < deadline, run.communicate()
+            time.sleep(0.02)
+        first = json.loads(attempt.read_text())["worker"]
+        os.kill(int(first.rsplit(":", 1)[1]), signal.SIGKILL)  # the worker, mid-item
+        stdout, stderr = run.communicate(timeout=300)
+        assert run.returncode == 0, stderr[-3000:]
+        row = json.loads(stdout)["items"][0]
+        assert row["status"] == "succeeded" and row["retries"] == 1
+        assert row["worker"] != first
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=30)
