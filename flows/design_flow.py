@@ -52,7 +52,15 @@ def plan_design(
     out_dir: str = "runs",
     run_dir: str | None = None,
 ) -> dict[str, Any]:
-    """Plan a design file (.txt, .ldr, .mpd, .json) for the robot cell."""
+    """Plan a design file (.txt, .ldr, .mpd, .json) for the robot cell.
+
+    Args:
+        design_file: The design: a path on the machine that runs the flow (a worker).
+        config: A p2p config as a mapping: the content of a YAML such as
+            configs/default.yaml (docs/config.md); empty or null for the defaults.
+        out_dir: The folder the run folder is made in (runs/<timestamp>-<name>/).
+        run_dir: The exact run folder instead; a folder of an earlier run is reused.
+    """
     path = Path(design_file)
     target = Path(run_dir) if run_dir else new_run_dir(Path(out_dir), path.stem)
     target.mkdir(parents=True, exist_ok=True)

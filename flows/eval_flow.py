@@ -243,7 +243,12 @@ def _write(config: EvalConfig, out: Path, prompts: list[str], outcomes: list[Pro
 
 @flow(name="p2p-eval", task_runner=ThreadPoolTaskRunner(max_workers=4))
 def p2p_eval(config: dict[str, Any], out_dir: str) -> dict[str, Any]:
-    """Evaluate generators: ``config`` is a ``p2p eval`` config mapping (the YAML's content)."""
+    """Evaluate generators on a prompt set, through the whole chain.
+
+    Args:
+        config: A p2p eval config as a mapping: the content of its YAML (docs/learning.md).
+        out_dir: Where the evaluation's runs, table and plot go.
+    """
     parsed = EvalConfig.model_validate(config)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -86,6 +86,17 @@ def _stage_task(name: str, retries: int = 0) -> Any:
     )
 
 
+def named(stage_task: Any, label: str) -> Any:
+    """``stage_task`` whose runs are named for what they work on, so the Prefect UI tells
+    them apart: ``named(sequence, "c5-")`` runs as ``sequence-c5``, ``named(generate,
+    "head-3")`` as ``generate-head-3`` (Prefect's own names are ``sequence-a41``). The task
+    and its cache keys stay the same; an empty label leaves the task as it is."""
+    label = label.strip("-")
+    if not label:
+        return stage_task
+    return stage_task.with_options(task_run_name=f"{stage_task.name}-{label}")
+
+
 @_stage_task("generate")
 def generate(stages: Stages, prompt: str, seed: int) -> Candidate:
     return stages.generate(prompt, seed)

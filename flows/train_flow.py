@@ -143,7 +143,13 @@ def run_training(config: TrainConfig, out: Path, resume: bool = True) -> dict[st
 @flow(name="p2p-train")
 def p2p_train(config: dict[str, Any], out_dir: str | None = None,
               resume: bool = True) -> dict[str, Any]:
-    """Train a generator: ``config`` is a ``p2p train`` config mapping (the YAML's content)."""
+    """Train a generator on text-brick data; a rerun resumes from the latest checkpoint.
+
+    Args:
+        config: A p2p train config as a mapping: the content of its YAML (docs/learning.md).
+        out_dir: Where checkpoints and metrics go; null for the config's out_dir.
+        resume: Resume from the latest checkpoint in out_dir, where there is one.
+    """
     parsed = TrainConfig.model_validate(config)
     out = Path(out_dir) if out_dir else resolve(parsed.out_dir, parsed.base_dir)
     return run_training(parsed, out, resume)

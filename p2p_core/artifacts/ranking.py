@@ -55,9 +55,15 @@ class Ranking(Artifact):
             rows.append(row)
         return rows
 
-    def to_markdown(self) -> str:
-        """A markdown page: the prompt, the chosen candidate, the table, and the pictures."""
+    def to_markdown(self, image_urls: Mapping[int, str] | None = None) -> str:
+        """A markdown page: the prompt, the chosen candidate, the table, and the pictures.
+
+        ``image_urls``: where each candidate's picture is to be found by whoever shows the
+        page (a ``data:`` URI for a page shown elsewhere than beside the run folder), by
+        candidate index; None: each entry's ``render_path``, relative to the run folder."""
         rows = self.table()
+        if image_urls is not None:
+            rows = [{**row, "render": image_urls.get(row["candidate"], "")} for row in rows]
         lines = [f"# Ranking of {len(rows)} candidates ({self.ranker})", "",
                  f"Prompt: {self.prompt}", "", f"Chosen: candidate {self.best}", ""]
         if rows:
