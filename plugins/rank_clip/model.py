@@ -17,10 +17,8 @@ from p2p_core.errors import ConfigError
 # Each requirement is met by any one of its alternatives (sets of files that go together).
 REQUIRED_FILES: dict[str, tuple[tuple[str, ...], ...]] = {
     "model config": (("config.json",),),
-    "model weights": (
-        ("model.safetensors",), ("model.safetensors.index.json",), ("pytorch_model.bin",),
-        ("pytorch_model.bin.index.json",),
-    ),
+    # safetensors only: a pytorch_model.bin is a pickle, and loading one can run code
+    "model weights": (("model.safetensors",), ("model.safetensors.index.json",)),
     "tokenizer": (("tokenizer.json",), ("vocab.json", "merges.txt")),
     "image processor config": (("preprocessor_config.json",), ("processor_config.json",)),
 }
@@ -40,7 +38,10 @@ def missing_files(folder: Path) -> list[str]:
     for what, alternatives in REQUIRED_FILES.items():
         if not any(all((folder / name).is_file() for name in files) for files in alternatives):
             names = " or ".join(" + ".join(files) for files in alternatives)
-            missing.append(f"{what} ({names})")
+            pickled = what == "model weights" and any(folder.glob("pytorch_model*.bin"))
+            missing.append(f"{what} ({names}; pytorch_model.bin is a pickle and is not "
+                           "loaded: save the model with safetensors)" if pickled
+                           else f"{what} ({names})")
     return missing
 
 
@@ -73,7 +74,8 @@ def load_clip(model: str, *, local_files_only: bool) -> LoadedClip:
 
     offline = local or local_files_only
     try:
-        clip = CLIPModel.from_pretrained(source, local_files_only=offline)
+        clip = CLIPModel.from_pretrained(source, local_files_only=offline,
+                                         use_safetensors=True)
         tokenizer = AutoTokenizer.from_pretrained(source, local_files_only=offline)
         processor = CLIPImageProcessorPil.from_pretrained(source, local_files_only=offline)
     except (OSError, ValueError, KeyError) as exc:

@@ -83,3 +83,17 @@ def test_bad_params_fail_when_the_ranker_is_built() -> None:
         ClipRanker(ClipParams(views=("sideways",)))
     with pytest.raises(ConfigError, match="prompt_template"):
         ClipRanker(ClipParams(prompt_template="no placeholder"))
+
+
+def test_a_model_folder_with_pickled_weights_only_is_refused(tiny_clip: Path,
+                                                              tmp_path: Path) -> None:
+    import shutil
+
+    from p2p_core.errors import ConfigError
+    from p2p_plugins.rank_clip.model import load_clip
+
+    pickled = tmp_path / "pickled"
+    shutil.copytree(tiny_clip, pickled)
+    (pickled / "model.safetensors").rename(pickled / "pytorch_model.bin")
+    with pytest.raises(ConfigError, match=r"pytorch_model\.bin is a pickle.*safetensors"):
+        load_clip(str(pickled), local_files_only=True)
