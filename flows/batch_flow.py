@@ -12,10 +12,16 @@ import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
+from uuid import UUID
 
 from prefect import flow, task
-from prefect.artifacts import create_table_artifact
+from prefect.artifacts import (
+    create_progress_artifact,
+    create_table_artifact,
+    update_progress_artifact,
+)
 from prefect.cache_policies import NO_CACHE
+from prefect.context import FlowRunContext
 from prefect.exceptions import MissingContextError
 from prefect.futures import as_completed as prefect_as_completed
 from prefect.logging import get_run_logger
@@ -131,6 +137,9 @@ def run_batch(job: BatchJob, base_dir: Path, out: Path, layers: CommandLayers | 
     for _, item_id in todo:
         clear_attempts(out / item_id)
     ended = _Ended(report, BatchTally(total=len(todo), concurrency=job.concurrency))
+    if todo and FlowRunContext.get() is not None:  # the UI's bar; none outside a flow run
+        ended.artifact = create_progress_artifact(
+            progress=0.0, key="p2p-batch-progress", description=ended.tally.line())
 
     def run_one(item: BatchItem, item_id: str) -> None:
         ended(_run_item(job, base_dir, layers, item, item_id, out))
@@ -184,6 +193,7 @@ class _Ended:
     def __init__(self, report: BatchReport, tally: BatchTally):
         self.report, self.tally = report, tally
         self.lock = threading.Lock()
+        self.artifact: UUID | None = None  # Prefect's progress artifact of the batch
 
     def __call__(self, row: dict[str, Any]) -> None:
         with self.lock:
@@ -192,6 +202,9 @@ class _Ended:
             self.tally.finish(row["status"])
             took = f" in {row['seconds']:.1f}s" if row["seconds"] is not None else ""
             _say(f"{self.tally.line()}: {row['id']} {row['status']}{took}")
+            if self.artifact is not None:
+                update_progress_artifact(self.artifact, 100 * self.tally.done / self.tally.total,
+                                         description=self.tally.line())
 
 
 @flow(name="p2p-batch")

@@ -36,6 +36,23 @@ def summaries(batch: Path) -> dict[str, dict[str, object]]:
     return {p.parent.name: json.loads(p.read_text()) for p in batch.glob("*/summary.json")}
 
 
+def progress_artifact(key: str):  # type: ignore[no-untyped-def]
+    import asyncio
+
+    from prefect.client.orchestration import get_client
+    from prefect.client.schemas.filters import ArtifactFilter, ArtifactFilterKey
+    from prefect.client.schemas.sorting import ArtifactSort
+
+    async def read():  # type: ignore[no-untyped-def]
+        async with get_client() as client:
+            found = await client.read_artifacts(
+                artifact_filter=ArtifactFilter(key=ArtifactFilterKey(any_=[key])),
+                sort=ArtifactSort.CREATED_DESC, limit=1)
+            return found[0]
+
+    return asyncio.run(read())
+
+
 def mtimes(batch: Path) -> dict[str, int]:
     return {p.parent.name: p.stat().st_mtime_ns for p in batch.glob("*/summary.json")}
 
@@ -66,6 +83,8 @@ def test_resume_runs_the_missing_items_and_a_finished_batch_runs_nothing(prefect
     with (batch / "batch.csv").open() as handle:
         assert {r["id"]: r["worker"] for r in csv.DictReader(handle)}.keys() == rows.keys()
     stamps = mtimes(batch)
+    bar = progress_artifact("p2p-batch-progress")  # Prefect's bar, as the UI shows it
+    assert bar.data == 100.0 and bar.description.startswith("4/4 done, 1 failed")
 
     (tmp_path / "designs" / "broken.txt").write_text("2x4 (0,0,0)\n2x4 (0,0,1)\n")  # fixed
     second = run_cli(*args, "--json", env=env)
