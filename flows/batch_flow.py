@@ -187,8 +187,9 @@ def _on_dask(runner: TaskRunnerSettings, todo: list[tuple[BatchItem, str]], job:
 
 
 class _Ended:
-    """What is done as an item ends, one item at a time, in the thread that ran it (so
-    before that thread takes the next item): its row into the batch files, a progress line."""
+    """What is done as an item ends, one item at a time: its row into the batch files, a
+    progress line. With threads, in the thread that ran the item (so before that thread
+    takes the next); with Dask, in the batch's own as each result comes in."""
 
     def __init__(self, report: BatchReport, tally: BatchTally):
         self.report, self.tally = report, tally
@@ -211,11 +212,19 @@ class _Ended:
 def p2p_batch(job: dict[str, Any], base_dir: str = ".", out_dir: str = "runs",
               resume_dir: str | None = None, config_file: str | None = None,
               overrides: list[str] | None = None) -> dict[str, Any]:
-    """Run a batch job (the YAML's content as a mapping); relative paths are from base_dir.
+    """Many prompts or designs; one failing item never stops the rest.
 
-    ``resume_dir``: run into this batch folder (made if missing), skipping the items it
-    holds finished for the same config and input; ``config_file`` and ``overrides``
-    (``key=value``) lie under the job's own ``config:`` like ``--config`` and ``--set``."""
+    Args:
+        job: The batch job as a mapping: the content of a job YAML (items, config,
+            concurrency; docs/orchestration.md, batch jobs).
+        base_dir: The folder the job's relative paths (designs, a config file) start from.
+        out_dir: The folder the batch folder is made in (runs/<timestamp>-batch/).
+        resume_dir: Run into this batch folder instead (made if missing), skipping the
+            items it holds finished for the same config and input.
+        config_file: A config file under the job's own config: (like --config).
+        overrides: key=value settings over the job's config: and under each item's set:
+            (like --set).
+    """
     parsed = BatchJob.model_validate(job)
     layers = CommandLayers(config_file, tuple(overrides or ()))
     if resume_dir is not None:
