@@ -16,7 +16,7 @@ from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.runs import RunFolder
 from p2p_flows import tasks
-from p2p_flows.progress import progress
+from p2p_flows.progress import Attempt, ended, started
 from p2p_flows.stages import Stages
 
 
@@ -69,74 +69,84 @@ def _move(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -
     sequence = result.artifacts["sequence"]
     moved = stages.move(
         design, sequence, result.artifacts["allocation"],
-        allocate=lambda avoid: tasks.allocate(stages, design, sequence, avoid),
-        plan_motion=lambda plan: tasks.plan_motion(stages, design, plan))
+        allocate=lambda avoid: tasks.named(tasks.allocate, prefix)(stages, design, sequence,
+                                                                   avoid),
+        plan_motion=lambda plan: tasks.named(tasks.plan_motion, prefix)(stages, design, plan))
     if moved.plan is not result.artifacts["allocation"]:
         result.artifacts["allocation"] = moved.plan
         folder.artifact(f"{prefix}allocation", moved.plan, f"{prefix}allocation.json")
     return moved.motion
 
 
-def _repair(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -> str | None:
+def _repair(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str,
+            attempt: Attempt | None) -> str | None:
     """After a failed sequence: the repairer's design and order take over when it found one
     (the original stays in the run folder); the reason the chain stops otherwise."""
+    started("repair", attempt)
     start = time.perf_counter()
-    report = tasks.repair(stages, result.design)
+    report = tasks.named(tasks.repair, prefix)(stages, result.design)
     result.times_s["repair"] = time.perf_counter() - start
     result.artifacts["repair"] = report
     folder.artifact(f"{prefix}repair", report, f"{prefix}repair.json")
     if not report.buildable:
-        progress("repair", f"{prefix.rstrip('-') or 'design'}: no edit made it buildable "
-                 f"({result.times_s['repair']:.1f}s)")
+        ended("repair", f"no edit made it buildable: {report.reason}",
+              result.times_s["repair"], failed=True, attempt=attempt)
         return f"{result.reason}; repair: {report.reason}"
     folder.design(f"{prefix}repaired", report.design, f"{prefix}repaired")
     if stages.enabled("renderer"):  # the picture after the edits, beside the original's
         folder.binary(f"{prefix}repaired.png", f"{prefix}repaired.png",
-                      tasks.render(stages, report.design))
+                      tasks.named(tasks.render, f"{prefix}repaired-")(stages, report.design))
     folder.artifact(f"{prefix}sequence-original", result.artifacts["sequence"],
                     f"{prefix}sequence-original.json")  # why the design as given failed
     result.design = report.design
     result.artifacts["sequence"] = report.sequence
     folder.artifact(f"{prefix}sequence", report.sequence, f"{prefix}sequence.json")
-    progress("repair", f"{prefix.rstrip('-') or 'design'}: {len(report.edits)} edits, "
-             f"{report.bricks_changed} bricks changed ({result.times_s['repair']:.1f}s)")
+    ended("repair", f"{len(report.edits)} edits, {report.bricks_changed} bricks changed",
+          result.times_s["repair"], attempt=attempt)
     return None
 
 
 def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: str,
-              given: AssemblySequence | None = None) -> ChainResult:
+              given: AssemblySequence | None = None,
+              attempt: Attempt | None = None) -> ChainResult:
     """``given``: the order the generator checked while it made the design, replayed before
     any search; a design whose generator already tried to make it buildable and found no
-    order (``given`` not found) is not repaired again."""
+    order (``given`` not found) is not repaired again. ``prefix`` names the files and the
+    task runs ("c5-" makes ``c5-sequence.json`` and the task run ``sequence-c5``);
+    ``attempt``: which candidate this is, for the progress display."""
     result = ChainResult(design=design)
     repair = stages.enabled("repairer") and (given is None or given.found)
+    verify, sequence, allocate, schedule, simulate = (
+        tasks.named(t, prefix) for t in (tasks.verify, tasks.sequence, tasks.allocate,
+                                         tasks.schedule, tasks.simulate))
     steps = (
-        ("stability", "stability", lambda: tasks.verify(stages, result.design)),
-        ("sequence", "sequencer", lambda: tasks.sequence(stages, result.design, given)),
+        ("stability", "stability", lambda: verify(stages, result.design)),
+        ("sequence", "sequencer", lambda: sequence(stages, result.design, given)),
         ("allocation", "allocator",
-         lambda: tasks.allocate(stages, result.design, result.artifacts["sequence"])),
+         lambda: allocate(stages, result.design, result.artifacts["sequence"])),
         ("motion", "motion_planner", lambda: _move(stages, result, folder, prefix)),
         ("tpg", "scheduler",
-         lambda: tasks.schedule(stages, result.artifacts["allocation"],
-                                result.artifacts["motion"])),
+         lambda: schedule(stages, result.artifacts["allocation"],
+                          result.artifacts["motion"])),
         ("simulation", "robot",
-         lambda: tasks.simulate(stages, result.design, result.artifacts["motion"],
-                                result.artifacts["tpg"])),
+         lambda: simulate(stages, result.design, result.artifacts["motion"],
+                          result.artifacts["tpg"])),
     )
     for stage, plugin_stage, call in steps:
         if not stages.enabled(plugin_stage):
             break
+        started(stage, attempt)
         start = time.perf_counter()
         artifact = call()
         result.times_s[stage] = time.perf_counter() - start
         result.artifacts[stage] = artifact
         folder.artifact(f"{prefix}{stage}", artifact, f"{prefix}{stage}.json")
         reason = _verdict(stage, artifact)
-        progress(stage, f"{prefix.rstrip('-') or 'design'}: "
-                 f"{reason or 'ok'} ({result.times_s[stage]:.1f}s)")
+        ended(stage, reason or "ok", result.times_s[stage], failed=reason is not None,
+              attempt=attempt)
         if reason is not None and stage == "sequence" and repair:
             result.reason = reason
-            reason = _repair(stages, result, folder, prefix)
+            reason = _repair(stages, result, folder, prefix, attempt)
         if reason is not None:
             result.failed_stage, result.reason = stage, reason
             break

@@ -12,7 +12,7 @@ from typing import Any
 
 from prefect import flow
 from prefect.artifacts import create_markdown_artifact, create_table_artifact
-from prefect.futures import PrefectFuture
+from prefect.futures import PrefectFuture, as_completed
 from prefect.task_runners import ThreadPoolTaskRunner
 
 from p2p_core.artifacts import Candidate, RunSummary
@@ -24,8 +24,9 @@ from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import RunFolder, new_run_dir
 from p2p_flows import tasks
 from p2p_flows.chain import ChainResult, run_chain
-from p2p_flows.progress import progress
+from p2p_flows.progress import Attempt, ended, heads_done, started
 from p2p_flows.stages import Stages
+from p2p_flows.thumbnails import thumbnail_data_uri
 
 
 def _gather_heads(futures: list[PrefectFuture[Candidate]]) -> tuple[list[Candidate], list[str]]:
@@ -62,7 +63,8 @@ def _best_heatmap(stages: Stages, folder: RunFolder, chain: ChainResult) -> None
     if report is None or not stages.enabled("renderer"):
         return
     scores = tuple(getattr(report, "scores", ()))
-    folder.binary("best.heatmap", "best-heatmap.png", tasks.render(stages, chain.design, scores))
+    folder.binary("best.heatmap", "best-heatmap.png",
+                  tasks.named(tasks.render, "best-heatmap")(stages, chain.design, scores))
 
 
 def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
@@ -72,27 +74,38 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
     folder = RunFolder(run_dir)
     times: dict[str, float] = {}
     start = time.perf_counter()
-    with stages.head_workers(config.run.heads):
+    heads = config.run.heads
+    started("generate", total=heads)
+    with stages.head_workers(heads):
         futures = [
-            tasks.generate.submit(stages, prompt, config.run.seed + head)
-            for head in range(config.run.heads)
+            tasks.named(tasks.generate, f"head-{head}").submit(stages, prompt,
+                                                              config.run.seed + head)
+            for head in range(heads)
         ]
+        for done, _ in enumerate(as_completed(futures), start=1):
+            heads_done(done, heads)
         candidates, head_errors = _gather_heads(futures)
     times["generate"] = time.perf_counter() - start
-    progress("generate", f"{len(candidates)} of {config.run.heads} heads gave a design "
-             f"({times['generate']:.1f}s)")
+    ended("generate", f"{len(candidates)} of {heads} heads gave a design",
+          times["generate"], failed=not candidates)
     renders: dict[int, str] = {}
+    thumbnails: dict[int, str] = {}
+    start = time.perf_counter()
+    if candidates:
+        started("rank")
     pictures = (
-        [tasks.render.submit(stages, c.design) for c in candidates]
+        [tasks.named(tasks.render, f"candidate{i}").submit(stages, c.design)
+         for i, c in enumerate(candidates)]
         if stages.enabled("renderer") else []
     )
     for index, candidate in enumerate(candidates):
         folder.design(f"candidate{index}", candidate.design, f"candidates/{index}")
         folder.artifact(f"candidate{index}", candidate, f"candidates/{index}.candidate.json")
         if pictures:
-            folder.binary(f"candidate{index}.png", f"candidates/{index}.png",
-                          pictures[index].result())
+            picture = pictures[index].result()
+            folder.binary(f"candidate{index}.png", f"candidates/{index}.png", picture)
             renders[index] = f"candidates/{index}.png"
+            thumbnails[index] = thumbnail_data_uri(picture)
     if not candidates:
         raise_all = "; ".join(head_errors)
         summary = RunSummary(run_dir=str(run_dir), prompt=prompt, seed=config.run.seed,
@@ -103,21 +116,25 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
         return summary
     order, scores = list(range(len(candidates))), {}
     if stages.enabled("ranker"):
-        start = time.perf_counter()
+        ranked_at = time.perf_counter()
         ranking = tasks.rank(stages, prompt, candidates).with_renders(renders)
-        times["rank"] = time.perf_counter() - start
+        times["rank"] = time.perf_counter() - ranked_at
         folder.artifact("ranking", ranking, "ranking.json")
-        create_markdown_artifact(key="p2p-ranking", markdown=ranking.to_markdown())
+        # the pictures inline: the Prefect UI cannot reach the run folder's files
+        create_markdown_artifact(key="p2p-ranking",
+                                 markdown=ranking.to_markdown(image_urls=thumbnails))
         order = [e.candidate for e in ranking.entries]
-        progress("rank", f"best first: {order}")
         scores = {e.candidate: e.score for e in ranking.entries}
+    ended("rank", f"best first: {order}", time.perf_counter() - start)  # pictures too
     order = verified_first(order, candidates)
     fallbacks: list[Fallback] = []
     chains = {}
-    for index in order[: config.run.max_candidates_tried]:
+    tried = order[: config.run.max_candidates_tried]
+    for n, index in enumerate(tried, start=1):
         chain = chains[index] = run_chain(stages, candidates[index].design, folder,
                                           prefix=f"c{index}-",
-                                          given=candidates[index].build_order)
+                                          given=candidates[index].build_order,
+                                          attempt=Attempt(index, n, len(tried)))
         for stage, seconds in chain.times_s.items():
             times[stage] = times.get(stage, 0.0) + seconds
         if chain.failed_stage is None:
@@ -148,7 +165,15 @@ def prompt_to_product(
     out_dir: str = "runs",
     run_dir: str | None = None,
 ) -> dict[str, Any]:
-    """Prompt to product: ``config`` is a p2p config mapping (the YAML's content)."""
+    """Prompt to product: designs for a sentence, ranked, and the best a robot can build.
+
+    Args:
+        prompt: What to build, in words, e.g. "a small table" (at most run.max_prompt_chars).
+        config: A p2p config as a mapping: the content of a YAML such as
+            configs/default.yaml (docs/config.md); empty or null for the defaults.
+        out_dir: The folder the run folder is made in (runs/<timestamp>-<slug>/).
+        run_dir: The exact run folder instead; a folder of an earlier run is reused.
+    """
     from p2p_core.config import build_config
 
     effective = build_config(config or {})

@@ -20,11 +20,14 @@ def test_version_is_the_installed_distributions(capsys):
     assert capsys.readouterr().out.strip() == f"p2p {version('prompt-to-product')}"
 
 
-def test_help_has_examples(capsys):
+def test_help_has_examples_and_the_prompt_is_explained(capsys):
     assert main(["--help"]) == 0
     page = capsys.readouterr().out
     assert "examples:" in page and 'p2p run "a small table"' in page
     assert "130 / 143 interrupted" in page
+    assert main(["run", "--help"]) == 0
+    page = capsys.readouterr().out
+    assert "what to build, in words" in page and "--quiet" in page and "--verbose" in page
 
 
 def test_convert_json_prints_one_document(tmp_path):
