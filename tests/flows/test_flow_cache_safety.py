@@ -7,6 +7,7 @@ import asyncio
 import base64
 import json
 import logging
+import re
 import time
 from pathlib import Path
 
@@ -40,6 +41,10 @@ def entries_by_type(cache: Path) -> dict[str, list[Path]]:
     return found
 
 
+# what a task run's name adds to its task's (flows/tasks.py named(), or Prefect's 3 hex digits)
+TASK_RUN_SUFFIX = re.compile(r"-(head-\d+|candidate\d+|c\d+(-repaired)?|best-heatmap|[0-9a-f]{3})$")
+
+
 def task_states_by_name(flow_run_id) -> dict[str, list[str]]:  # type: ignore[no-untyped-def]
     from prefect.client.orchestration import get_client
     from prefect.client.schemas.filters import FlowRunFilter, FlowRunFilterId
@@ -50,7 +55,7 @@ def task_states_by_name(flow_run_id) -> dict[str, list[str]]:  # type: ignore[no
                 flow_run_filter=FlowRunFilter(id=FlowRunFilterId(any_=[flow_run_id])))
         states: dict[str, list[str]] = {}
         for run in runs:
-            name = run.name.rsplit("-", 1)[0]
+            name = TASK_RUN_SUFFIX.sub("", run.name)  # the task's own name
             states.setdefault(name, []).append(run.state.name if run.state else "?")
         return {k: sorted(v) for k, v in states.items()}
 
