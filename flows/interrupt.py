@@ -84,6 +84,10 @@ class InterruptGuard:
     # -- opening and closing ---------------------------------------------------------------
 
     def __enter__(self) -> InterruptGuard:
+        if threading.current_thread() is not threading.main_thread():
+            # signals reach only the main thread (p2p's main called from another program's
+            # thread): its caller handles them
+            return self
         self._reader, self._writer = socket.socketpair()
         self._writer.setblocking(False)
         for signum in SIGNALS:
