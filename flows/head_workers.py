@@ -14,9 +14,10 @@ from __future__ import annotations
 import multiprocessing
 import signal
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from p2p_core.artifacts import Candidate
 from p2p_core.config import P2PConfig
@@ -24,6 +25,8 @@ from p2p_flows.interrupt import leave_interrupts_to_parent, sigint_blocked, sign
 
 if TYPE_CHECKING:
     from p2p_flows.stages import Stages
+
+END_GRACE_S = 2.0  # an abandoned worker's time to end on SIGTERM before SIGKILL
 
 # Lives only in a worker process: the stages it built in its initializer.
 _WORKER: dict[str, Stages] = {}
@@ -72,8 +75,25 @@ class HeadWorkers:
         # the pool's own processes (private; Python 3.14 has terminate_workers()): the
         # mapping, before shutdown() forgets it, read after shutdown() has waited for a
         # worker being started at this moment
-        workers = getattr(self._pool, "_processes", None) or {}
+        workers = getattr(self._pool, "_processes", None)
+        workers = {} if workers is None else workers  # the pool's own mapping, even empty
         self._pool.shutdown(wait=False, cancel_futures=terminate)
-        for process in list(workers.values()) if terminate else ():
-            if process.is_alive():
-                signal_tree(process.pid, signal.SIGTERM)
+        if terminate:
+            _end_workers(workers)
+
+
+def _end_workers(workers: dict[int, Any]) -> None:
+    """SIGTERM every worker until none is alive, read again each time (one the pool was
+    starting as it shut down joins the mapping late); SIGKILL what is left after
+    ``END_GRACE_S``."""
+    deadline = time.monotonic() + END_GRACE_S
+    while time.monotonic() < deadline:
+        alive = [process for process in list(workers.values()) if process.is_alive()]
+        if not alive:
+            return
+        for process in alive:
+            signal_tree(process.pid, signal.SIGTERM)
+        time.sleep(0.05)
+    for process in list(workers.values()):
+        if process.is_alive():
+            signal_tree(process.pid, signal.SIGKILL)
