@@ -11,7 +11,9 @@ import json
 import os
 import subprocess
 import sys
+import threading
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -79,3 +81,29 @@ def read_task_states(flow_run_id) -> list[str]:
             return [r.state.name for r in runs if r.state is not None]
 
     return asyncio.run(read())
+
+
+def main_within(args: Sequence[str | Path], hang_s: float,
+                success: tuple[type[BaseException], ...] = ()) -> int:
+    """``p2p ARGS`` through ``main`` in this process, in a thread that must return within
+    ``hang_s`` (a hang guard, not a timing check); main must never raise, except one of
+    ``success`` (a tripwire reached), which counts as exit 0."""
+    from p2p_flows.cli.main import main
+
+    result: list[int] = []
+    errors: list[BaseException] = []
+
+    def call() -> None:
+        try:
+            result.append(main([str(a) for a in args]))
+        except success:
+            result.append(0)
+        except BaseException as exc:  # reported below: main must never raise
+            errors.append(exc)
+
+    worker = threading.Thread(target=call, daemon=True)
+    worker.start()
+    worker.join(hang_s)
+    assert not worker.is_alive(), f"p2p {args[0]} did not return within {hang_s} s"
+    assert not errors, f"p2p {args[0]} raised {errors[0]!r}"
+    return result[0]

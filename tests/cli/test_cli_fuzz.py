@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import os
-import threading
 from pathlib import Path
 from typing import Any
 
@@ -21,8 +20,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from p2p_core.formats import serialize_design
-from p2p_flows.cli.main import main
 
+from p2p_test_support import main_within
 from strategies import non_overlapping_designs
 
 HANG_S = 20.0
@@ -30,22 +29,9 @@ HANG_S = 20.0
 
 def run_guarded(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, str, str]:
     """``p2p ARGS`` in this process; fails the test if it has not returned in HANG_S."""
-    result: list[int] = []
-    errors: list[BaseException] = []
-
-    def call() -> None:
-        try:
-            result.append(main([str(a) for a in args]))
-        except BaseException as exc:  # reported below: main must never raise
-            errors.append(exc)
-
-    worker = threading.Thread(target=call, daemon=True)
-    worker.start()
-    worker.join(HANG_S)
-    assert not worker.is_alive(), f"p2p {args[0]} did not return within {HANG_S} s"
-    assert not errors, f"p2p {args[0]} raised {errors[0]!r}"
+    code = main_within(args, HANG_S)
     out = capsys.readouterr()
-    return result[0], out.out, out.err
+    return code, out.out, out.err
 
 
 def assert_contract(code: int, stdout: str, stderr: str, command: str) -> None:

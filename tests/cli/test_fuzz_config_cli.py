@@ -13,7 +13,6 @@ counts as the config accepted (exit 0).
 from __future__ import annotations
 
 import json
-import threading
 import time
 from pathlib import Path
 
@@ -24,9 +23,8 @@ from hypothesis import strategies as st
 from p2p_flows import temporary_server
 from p2p_flows.cli.commands import batch as batch_command
 from p2p_flows.cli.commands import run as run_command
-from p2p_flows.cli.main import main
 
-from p2p_test_support import REPO
+from p2p_test_support import REPO, main_within
 
 HANG_S = 30.0
 CORPUS_DIR = REPO / "tests" / "data" / "fuzz_configs"
@@ -53,23 +51,7 @@ def tripwire(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def p2p(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, str]:
     """``p2p ARGS`` in this process: (exit code, stderr); a tripwire reached is exit 0."""
-    result: list[int] = []
-    errors: list[BaseException] = []
-
-    def call() -> None:
-        try:
-            result.append(main([str(a) for a in args]))
-        except Ran:
-            result.append(0)
-        except BaseException as exc:  # reported below: main must never raise
-            errors.append(exc)
-
-    worker = threading.Thread(target=call, daemon=True)
-    worker.start()
-    worker.join(HANG_S)
-    assert not worker.is_alive(), f"p2p {args[0]} did not return within {HANG_S} s"
-    assert not errors, f"p2p {args[0]} raised {errors[0]!r}"
-    return result[0], capsys.readouterr().err
+    return main_within(args, HANG_S, success=(Ran,)), capsys.readouterr().err
 
 
 def assert_contract(code: int, stderr: str, command: str) -> None:
