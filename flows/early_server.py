@@ -28,6 +28,8 @@ import urllib.request
 from collections.abc import MutableMapping
 from pathlib import Path
 
+from p2p_flows.server_watchdog import dismiss, start_watchdog, tell
+
 HEALTH_POLL_S = 0.1
 
 
@@ -72,10 +74,7 @@ class EarlyServer:
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
-        if self.watchdog.poll() is None:
-            self.watchdog.terminate()
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                self.watchdog.wait(timeout=2)
+        dismiss(self.watchdog)
 
 
 def start_server_early(environ: MutableMapping[str, str] | None = None) -> EarlyServer | None:
@@ -100,13 +99,8 @@ def start_server_early(environ: MutableMapping[str, str] | None = None) -> Early
         # out of the terminal's process group: a Ctrl-C stops p2p, which then stops the
         # server after its last call to it, instead of the server dying under it
         start_new_session=True)
-    watchdog = subprocess.Popen(
-        [sys.executable, "-P", "-m", "p2p_flows.server_watchdog", str(os.getpid())],
-        stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    with contextlib.suppress(OSError):
-        assert watchdog.stdin is not None
-        watchdog.stdin.write(f"{process.pid}\n".encode())
-        watchdog.stdin.flush()
+    watchdog = start_watchdog()
+    tell(watchdog, process.pid)
     server = EarlyServer(process, port, watchdog)
     atexit.register(server.stop)
     env["PREFECT_API_URL"] = server.api_url

@@ -16,12 +16,45 @@ import contextlib
 import os
 import select
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
 
 POLL_S = 0.2
 GRACE_S = 5.0
+
+
+# -- used by the p2p process: start its watchdog, tell it a server, end it ------------------
+
+
+def start_watchdog() -> subprocess.Popen[bytes]:
+    """A watchdog of this process, ready to be told the servers to stop should it die."""
+    return subprocess.Popen(
+        [sys.executable, "-P", "-m", "p2p_flows.server_watchdog", str(os.getpid())],
+        stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def tell(watchdog: subprocess.Popen[bytes], pid: int) -> bool:
+    """Give the watchdog a server's pid; False when it is gone (nothing more to tell it)."""
+    if watchdog.stdin is None:
+        return False
+    try:
+        watchdog.stdin.write(f"{pid}\n".encode())
+        watchdog.stdin.flush()
+    except OSError:
+        return False
+    return True
+
+
+def dismiss(watchdog: subprocess.Popen[bytes]) -> None:
+    """End the watchdog on a normal exit (the server is stopped by whoever started it)."""
+    if watchdog.poll() is None:
+        watchdog.terminate()
+        try:
+            watchdog.wait(timeout=2)
+        except subprocess.TimeoutExpired:
+            watchdog.kill()
 
 
 def start_time(pid: int) -> str | None:

@@ -12,11 +12,11 @@ it ends, which in the web app is a worker thread), so a watchdog process
 from __future__ import annotations
 
 import atexit
-import os
 import subprocess
-import sys
 import threading
 from typing import Any
+
+from p2p_flows.server_watchdog import dismiss, start_watchdog, tell
 
 REPORT_EVERY_S = 0.02
 
@@ -41,11 +41,8 @@ def start_temporary_server() -> list[subprocess.Popen[bytes]]:
     server = SubprocessASGIServer()  # Prefect's one instance: its clients find it started
     if server.running:
         return []
-    watchdog = subprocess.Popen(
-        [sys.executable, "-P", "-m", "p2p_flows.server_watchdog", str(os.getpid())],
-        stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    atexit.register(_dismiss, watchdog)
+    watchdog = start_watchdog()
+    atexit.register(dismiss, watchdog)
     # The server's pid goes to the watchdog as soon as the subprocess exists, while start()
     # still waits for it to answer (seconds): a kill in that time is covered too.
     started = threading.Event()
@@ -65,23 +62,11 @@ def _report(server: Any, watchdog: subprocess.Popen[bytes], started: threading.E
     while True:
         done = started.is_set()  # read first: one more look after start() has returned
         process = server.server_process
-        if process is not None and process.pid not in sent and watchdog.stdin is not None:
+        if process is not None and process.pid not in sent:
             sent.add(process.pid)
-            try:
-                watchdog.stdin.write(f"{process.pid}\n".encode())
-                watchdog.stdin.flush()
-            except OSError:  # the watchdog is gone; nothing more to tell it
+            if not tell(watchdog, process.pid):
                 return
         if done:
             return
         started.wait(REPORT_EVERY_S)
 
-
-def _dismiss(watchdog: subprocess.Popen[bytes]) -> None:
-    # A normal exit: Prefect's own exit handler stops the server.
-    if watchdog.poll() is None:
-        watchdog.terminate()
-        try:
-            watchdog.wait(timeout=2)
-        except subprocess.TimeoutExpired:
-            watchdog.kill()
