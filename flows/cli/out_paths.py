@@ -21,12 +21,9 @@ def check_output_dir(path: Path, flag: str) -> None:
     try:
         if path.exists() and not path.is_dir():
             raise InputError(f"{_named(flag, path)}: exists and is not a folder")
-        existing = _nearest_existing(path)
     except OSError as exc:
         raise InputError(f"{_named(flag, path)}: cannot use this folder ({_reason(exc)})") from None
-    if not existing.is_dir():
-        raise InputError(f"{_named(flag, path)}: {existing} is a file, not a folder")
-    _probe(existing, flag, path)
+    _check_writable_from(path, flag, path, "folder")
 
 
 def check_output_file(path: Path, flag: str) -> None:
@@ -40,11 +37,16 @@ def check_output_file(path: Path, flag: str) -> None:
         raise InputError(f"{_named(flag, path)}: is a folder, not a file")
     if exists and not regular:  # an atomic write would rename over /dev/null itself
         raise InputError(f"{_named(flag, path)}: exists and is not a regular file")
-    parent = path.parent
+    _check_writable_from(path.parent, flag, path, "file")
+
+
+def _check_writable_from(start: Path, flag: str, path: Path, what: str) -> None:
+    """The nearest folder that exists at or above ``start`` is a folder that takes files."""
     try:
-        existing = _nearest_existing(parent)
+        existing = _nearest_existing(start)
     except OSError as exc:
-        raise InputError(f"{_named(flag, path)}: cannot use this file ({_reason(exc)})") from None
+        raise InputError(f"{_named(flag, path)}: cannot use this {what} ({_reason(exc)})"
+                         ) from None
     if not existing.is_dir():
         raise InputError(f"{_named(flag, path)}: {existing} is a file, not a folder")
     _probe(existing, flag, path)
