@@ -146,10 +146,13 @@ def design_table(limit: int | None, tmp: Path) -> None:
     for k, path in enumerate(paths):
         outcome = {}
         for name, config in configs.items():
-            start = time.perf_counter()
-            summary = run_design(config, path, tmp / f"{name}{k}")
-            outcome[name] = (summary, time.perf_counter() - start)
-            planned[name] += bool(summary.buildable and summary.simulated)
+            if name == "new" and _planned(outcome["base"][0]):
+                outcome[name] = outcome["base"]  # planned as given: repair is never called
+            else:
+                start = time.perf_counter()
+                outcome[name] = (run_design(config, path, tmp / f"{name}{k}"),
+                                 time.perf_counter() - start)
+            planned[name] += _planned(outcome[name][0])
         new, wall = outcome["new"]
         share = _share(tmp / f"new{k}")
         if new.buildable and new.simulated:
@@ -160,6 +163,10 @@ def design_table(limit: int | None, tmp: Path) -> None:
     n = max(len(paths), 1)
     print(f"base: planned {planned['base'] / n:.0%}; new: planned {planned['new'] / n:.0%}, "
           f"median share of bricks changed {statistics.median(shares or [0.0]):.1%}")
+
+
+def _planned(summary) -> bool:
+    return bool(summary.buildable and summary.simulated)
 
 
 def _share(run_dir: Path) -> float:
