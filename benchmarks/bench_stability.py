@@ -9,6 +9,10 @@ Columns, per shared structure (10, 30, 60, 100, 137, 258 bricks):
   piqp — so ``baseline - piqp`` is what the vectorised assembly saves;
 - ``build`` / ``loop build``: model assembly alone, vectorised and per-variable.
 
+With ``--backends``, a table of the ``lp`` plugin's backends instead (qpsolvers), against the
+``piqp`` plugin in the same run: piqp on its own native path (the ``lp`` default), piqp and
+HiGHS through qpsolvers' generic ``solve_problem``, and the ``highs`` plugin (scipy).
+
 Then the batch API (every one-brick removal of a 36-brick design) against one fresh ``check``
 per removal, and a 2,000-brick design. Targets (issue 3): <= 15 ms at 30 bricks, <= 100 ms at
 137, <= 250 ms at 258, all removals of 36 bricks <= 0.3 s. The machine is shared, so every
@@ -35,7 +39,12 @@ from p2p_core.bricks import Brick, BrickDesign
 from p2p_core.formats import load_design
 from p2p_core.physics import StabilityAnalysis
 from p2p_core.physics.reference import reference_lp
-from p2p_plugins.stability_lp import HighsStability, PiqpStability
+from p2p_plugins.stability_lp import (
+    HighsStability,
+    PiqpStability,
+    QpsolversParams,
+    QpsolversStability,
+)
 
 STRUCTURES = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "structures"
 SIZES = [  # (target bricks, shared structure)
@@ -108,8 +117,28 @@ def size_table(repeats: int) -> list[str]:
     return rows
 
 
+def backend_table(repeats: int) -> list[str]:
+    checkers = {
+        "piqp plugin": PiqpStability(),
+        "lp: piqp (direct)": QpsolversStability(),
+        "lp: piqp via qpsolvers": QpsolversStability(QpsolversParams(piqp_direct=False)),
+        "lp: highs via qpsolvers": QpsolversStability(QpsolversParams(solver="highs")),
+        "highs plugin (scipy)": HighsStability(),
+    }
+    rows = ["| bricks | structure | " + " | ".join(checkers) + " |",
+            "|---|---|" + "---|" * len(checkers)]
+    for _, name in SIZES:
+        design = load_design(STRUCTURES / f"{name}.json").design
+        reps = max(3, repeats // (1 + len(design) // 60))
+        cells = [medians(lambda d=design, c=c: c.check(d), reps) for c in checkers.values()]
+        rows.append(f"| {len(design)} | {name} | " + " | ".join(cell(c) for c in cells) + " |")
+        print(rows[-1], flush=True)
+    return rows
+
+
 def batch_table(repeats: int) -> list[str]:
     piqp, highs = PiqpStability(), HighsStability()
+    lp_highs = QpsolversStability(QpsolversParams(solver="highs"))
     design = load_design(STRUCTURES / "apexmr_vessel.json").design
     n = len(design)
     variants = [StabilityVariant(bricks=tuple(i for i in range(n) if i != k)) for k in range(n)]
@@ -126,6 +155,7 @@ def batch_table(repeats: int) -> list[str]:
         ("piqp check_many (one model build)", lambda: piqp.check_many(design, variants)),
         ("piqp check per removal (rebuild each)", lambda: one_by_one(piqp)),
         ("highs check_many", lambda: highs.check_many(design, variants)),
+        ("lp: highs via qpsolvers check_many", lambda: lp_highs.check_many(design, variants)),
     ]:
         rows.append(f"| {label} | {cell(medians(fn, max(3, repeats // 3)), 0)} |")
         print(rows[-1], flush=True)
@@ -145,10 +175,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--no-large", action="store_true", help="skip the 2,000-brick design")
+    parser.add_argument("--backends", action="store_true",
+                        help="the lp plugin's qpsolvers backends against the piqp plugin")
     args = parser.parse_args(argv)
     load_before = os.getloadavg()[0]
     print(f"load average before: {load_before:.2f} (2 cores; > 1 means shared)", flush=True)
-    lines = [*size_table(args.repeats), "", *batch_table(args.repeats)]
+    first = backend_table if args.backends else size_table
+    lines = [*first(args.repeats), "", *batch_table(args.repeats)]
     if not args.no_large:
         lines += ["", *large_row()]
     lines.append(f"load average after: {os.getloadavg()[0]:.2f}")

@@ -44,6 +44,12 @@ class LpStability:
     def inventory(self) -> Inventory:
         return self.params.inventory or DEFAULT_INVENTORY
 
+    @property
+    def solver_label(self) -> str:
+        """What the reports' ``solver`` field says (the plugin's name unless it has several
+        backends)."""
+        return self.name
+
     def solve(self, lp: LinearProgram) -> LPSolution:
         raise NotImplementedError
 
@@ -60,6 +66,6 @@ class LpStability:
     def _run(self, design: BrickDesign, variants: Sequence[StabilityVariant],
              solve_disconnected: bool) -> list[StabilityReport]:
         return check_variants(
-            design, variants, self.solve, solver=self.name, constants=self.params.constants,
-            inventory=self.inventory, accuracy=self.params.accuracy,
-            solve_disconnected=solve_disconnected)
+            design, variants, self.solve, solver=self.solver_label,
+            constants=self.params.constants, inventory=self.inventory,
+            accuracy=self.params.accuracy, solve_disconnected=solve_disconnected)
