@@ -36,6 +36,9 @@ sequencer: {name: disassembly, params: {time_budget_s: 20.0, small_press: true,
 # When the sequencer finds no order, the repairer edits the design (re-tiles around the
 # bricks it cannot place, props their presses) and the sequencer judges again (docs/repair.md).
 repairer: {name: retile, params: {}}
+# The one workcell of the run, used by the allocator, the motion planner and the robot: a cell
+# shipped with p2p by name, or a cell YAML by path; null: gp4_dual (docs/workcell.md).
+workcell: {cell: null}
 allocator: {name: milp, params: {}}   # supply: the cell's auto (single bricks or stations, docs/workcell.md)
 motion_planner: {name: rrtconnect, params: {}}
 scheduler: {name: tpg, params: {}}

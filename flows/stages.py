@@ -31,6 +31,8 @@ from p2p_core.config import ConfigSources, P2PConfig
 from p2p_core.errors import ConfigError, PluginNotFoundError
 from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
+from p2p_core.robotics.cell import Workcell
+from p2p_core.robotics.run_workcell import load_run_workcell, with_workcell
 from p2p_flows.head_budget import HeadCheckBudget, noted_unchecked
 from p2p_flows.head_workers import HeadWorkers
 
@@ -70,6 +72,7 @@ class Stages:
         self.config = config
         self._plugins: dict[str, Any] = {}
         self._lock = threading.Lock()
+        self._workcell: Workcell | None = None
         self._head_workers: HeadWorkers | None = None
         self._check_budget: HeadCheckBudget | None = None
 
@@ -102,6 +105,14 @@ class Stages:
                     allow=self.config.plugins.allow, deny=self.config.plugins.deny,
                 )
             return self._plugins[stage]
+
+    def workcell(self) -> Workcell:
+        """The run's workcell (the config's ``workcell:``), loaded once, handed to the
+        allocator, the motion planner and the robot that take it (``workcell=``)."""
+        with self._lock:
+            if self._workcell is None:
+                self._workcell = load_run_workcell(self.config)
+            return self._workcell
 
     def plugin_name(self, stage: str) -> str | None:
         choice = getattr(self.config, stage)
@@ -210,10 +221,10 @@ class Stages:
 
     def allocate(self, design: BrickDesign, sequence: AssemblySequence,
                  avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:
-        allocator = self.plugin("allocator")
+        allocate = with_workcell(self.plugin("allocator").allocate, self.workcell)
         # an allocator written before ``avoid`` existed still serves a first allocation
-        plan: TaskPlan = (allocator.allocate(design, sequence, avoid) if avoid
-                          else allocator.allocate(design, sequence))
+        plan: TaskPlan = (allocate(design, sequence, avoid) if avoid
+                          else allocate(design, sequence))
         return plan
 
     def move(self, design: BrickDesign, sequence: AssemblySequence, plan: TaskPlan,
@@ -230,8 +241,8 @@ class Stages:
         )
 
     def plan_motion(self, design: BrickDesign, task_plan: TaskPlan) -> MotionPlan:
-        motion: MotionPlan = self.plugin("motion_planner").plan(
-            design, task_plan, self.plugin("robot").world(design), self.config.run.seed
+        motion: MotionPlan = with_workcell(self.plugin("motion_planner").plan, self.workcell)(
+            design, task_plan, self.world(design), self.config.run.seed
         )
         return motion
 
@@ -239,9 +250,13 @@ class Stages:
         # The motion plan carries its design; the world of that design answers the checks.
         design = motion_plan.design if motion_plan.design is not None else BrickDesign()
         tpg: TemporalPlanGraph = self.plugin("scheduler").build(
-            task_plan, motion_plan, self.plugin("robot").world(design)
+            task_plan, motion_plan, self.world(design)
         )
         return tpg
+
+    def world(self, design: BrickDesign) -> Any:
+        """The robot's collision world of the run's workcell."""
+        return with_workcell(self.plugin("robot").world, self.workcell)(design)
 
     def render(self, design: BrickDesign, scores: tuple[float, ...] | None = None) -> bytes:
         picture: bytes = self.plugin("renderer").render(design, scores=scores)
@@ -250,7 +265,7 @@ class Stages:
     def execute(
         self, design: BrickDesign, motion_plan: MotionPlan, tpg: TemporalPlanGraph
     ) -> ExecutionReport:
-        report: ExecutionReport = self.plugin("robot").execute(
+        report: ExecutionReport = with_workcell(self.plugin("robot").execute, self.workcell)(
             design, motion_plan, tpg, self.config.run.seed
         )
         return report

@@ -23,11 +23,12 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
 from p2p_core.bricks import Inventory, WorldSize
 from p2p_core.errors import ConfigError
 from p2p_core.pydantic_errors import blame, describe
+from p2p_core.robotics.workcell_settings import WorkcellSettings, workcell_conflict
 from p2p_core.safe_yaml import YamlRefused, parse_yaml, read_yaml_file
 
 ENV_PREFIX = "P2P__"
@@ -112,6 +113,9 @@ class P2PConfig(_Strict):
     # Used when the sequencer finds no order: minimal edits (re-tiling, props) that the same
     # sequencer then judges; null: a design with no order stays unbuildable.
     repairer: PluginChoice | None = _default("retile")
+    # The one workcell of the run, handed to the allocator, the motion planner and the robot
+    # (docs/workcell.md); declared before them, so that their old ``params.cell`` is checked.
+    workcell: WorkcellSettings = WorkcellSettings()
     # The supply follows the cell's mode (auto: single bricks, stations for long sequences
     # or where single bricks do not fit; docs/workcell.md).
     allocator: PluginChoice | None = _default("milp")
@@ -119,6 +123,13 @@ class P2PConfig(_Strict):
     scheduler: PluginChoice | None = _default("tpg")
     robot: PluginChoice | None = _default("pybullet")
     renderer: PluginChoice | None = _default("raster")
+
+    @field_validator("allocator", "robot")
+    @classmethod
+    def _one_workcell(cls, choice: PluginChoice | None, info: ValidationInfo) -> Any:
+        if (conflict := workcell_conflict(str(info.field_name), choice, info.data)):
+            raise ValueError(conflict)
+        return choice
 
     def stage_choices(self) -> dict[str, PluginChoice]:
         stages = ("generator", "ranker", "stability", "sequencer", "repairer", "allocator",

@@ -9,7 +9,7 @@ YAML file (and URDF), not new code. :class:`Workcell` is the loaded, ready-to-us
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Literal
@@ -17,8 +17,10 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from p2p_core.errors import ConfigError
+from p2p_core.errors import ConfigError, P2PError
 from p2p_core.pydantic_errors import describe
+from p2p_core.robotics.cell_files import default_cell_path as default_cell_path
+from p2p_core.robotics.cell_files import resolve_cell as resolve_cell
 from p2p_core.robotics.chain import CollisionShape, KinematicChain, with_tool_length
 from p2p_core.robotics.ik import IKBatch, IKOptions, IKSolver
 from p2p_core.robotics.spatial import Array, invert, pose_xyz_yaw
@@ -285,25 +287,21 @@ class Workcell:
     @classmethod
     def from_spec(cls, spec: CellSpec, *, root: Path, ik: IKOptions | None = None,
                   path: Path | None = None) -> Workcell:
-        arms = []
-        for index, robot in enumerate(spec.robots):
-            chain = load_chain(root / robot.urdf, robot.base_link, robot.tip_link)
-            if robot.tcp_beyond_flange_m is not None:
-                chain = with_tool_length(chain, robot.flange_link, robot.tcp_beyond_flange_m,
-                                         f"cell {spec.name}: robot {robot.name}")
-            if len(robot.home_q_deg) != chain.dof:
-                raise ConfigError(
-                    f"cell {spec.name}: robot {robot.name} has {chain.dof} joints but "
-                    f"home_q_deg lists {len(robot.home_q_deg)}"
-                )
-            home = np.radians(np.asarray(robot.home_q_deg, dtype=float))
-            if not chain.within_limits(home):
-                raise ConfigError(f"cell {spec.name}: robot {robot.name} home is outside its "
-                                  "joint limits")
-            links = robot.clearance_links or _default_clearance_links(chain)
-            base = pose_xyz_yaw(list(robot.base_xyz_m), robot.base_yaw_rad)
-            arms.append(Arm(index, robot, chain, base, home, IKSolver(chain, ik), tuple(links)))
-        return cls(spec, tuple(arms), path)
+        where = str(path) if path is not None else f"cell {spec.name}"
+        arms = tuple(_arm(index, robot, root, ik, where)
+                     for index, robot in enumerate(spec.robots))
+        return cls(spec, arms, path)
+
+    @property
+    def ik_options(self) -> IKOptions:
+        return self.arms[0].solver.options
+
+    def with_ik(self, ik: IKOptions) -> Workcell:
+        """This cell with other IK options (the chains are kept, the solvers are new)."""
+        if ik == self.ik_options:
+            return self
+        arms = tuple(replace(arm, solver=IKSolver(arm.chain, ik)) for arm in self.arms)
+        return Workcell(self.spec, arms, self.path)
 
     @property
     def name(self) -> str:
@@ -329,33 +327,29 @@ class Workcell:
         return result
 
 
+def _arm(index: int, robot: RobotSpec, root: Path, ik: IKOptions | None, where: str) -> Arm:
+    """One robot of a cell file (``where``); a problem names the file and the robot's key."""
+    key = f"{where}: robots.{index}"
+    try:
+        chain = load_chain(root / robot.urdf, robot.base_link, robot.tip_link)
+    except P2PError as exc:
+        raise ConfigError(f"{key}.urdf: {exc}") from None
+    if robot.tcp_beyond_flange_m is not None:
+        chain = with_tool_length(chain, robot.flange_link, robot.tcp_beyond_flange_m,
+                                 f"{key} ({robot.name})")
+    if len(robot.home_q_deg) != chain.dof:
+        raise ConfigError(f"{key}.home_q_deg: robot {robot.name} has {chain.dof} joints but "
+                          f"home_q_deg lists {len(robot.home_q_deg)}")
+    home = np.radians(np.asarray(robot.home_q_deg, dtype=float))
+    if not chain.within_limits(home):
+        raise ConfigError(f"{key}.home_q_deg: robot {robot.name} home is outside its joint "
+                          "limits")
+    links = robot.clearance_links or _default_clearance_links(chain)
+    base = pose_xyz_yaw(list(robot.base_xyz_m), robot.base_yaw_rad)
+    return Arm(index, robot, chain, base, home, IKSolver(chain, ik), tuple(links))
+
+
 def _to_plate_frame(xy: Array, plate: PlateSpec) -> Array:
     c, s = np.cos(plate.yaw_rad), np.sin(plate.yaw_rad)
     d = xy - np.asarray(plate.center_m[:2])
     return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
-
-
-def default_cell_path() -> Path:
-    """``configs/cells/gp4_dual.yaml`` of this checkout (the repository root is two levels
-    above this package), or of the current directory."""
-    here = Path(__file__).resolve().parents[2] / "configs" / "cells" / "gp4_dual.yaml"
-    if here.exists():
-        return here
-    return Path.cwd() / "configs" / "cells" / "gp4_dual.yaml"
-
-
-def resolve_cell(name_or_path: str | None) -> Path:
-    """A cell file path from a path, a bare name (``gp4_dual``) or None (the default)."""
-    if name_or_path is None:
-        return default_cell_path()
-    candidate = Path(name_or_path)
-    if candidate.suffix in (".yaml", ".yml"):
-        if not candidate.exists():
-            raise ConfigError(f"cell file {candidate} does not exist")
-        return candidate
-    folder = default_cell_path().parent
-    found = folder / f"{name_or_path}.yaml"
-    if not found.exists():
-        names = sorted(p.stem for p in folder.glob("*.yaml"))
-        raise ConfigError(f"no cell named {name_or_path!r} in {folder}; cells: {', '.join(names)}")
-    return found

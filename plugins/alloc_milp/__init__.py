@@ -1,7 +1,9 @@
 """``p2p.allocators`` plugin ``milp``: task allocation as a MILP on scipy's HiGHS.
 
 Which arm picks, places, supports and hands over each step of an assembly sequence, in the
-workcell described by a cell YAML (default ``configs/cells/gp4_dual.yaml``). All the model
+run's workcell, handed to :meth:`MilpAllocator.allocate` as ``workcell=`` (the config's
+``workcell:`` section, :mod:`p2p_core.robotics.run_workcell`); called without one it reads
+its own (``params.cell``, deprecated, else the default cell shipped with p2p). All the model
 lives in :mod:`p2p_core.robotics.allocation`; this class only maps params onto it.
 """
 
@@ -18,8 +20,10 @@ from p2p_core.robotics.allocation import AllocationOptions, allocate
 from p2p_core.robotics.allocation.choices import Penalties
 from p2p_core.robotics.allocation.milp import Weights
 from p2p_core.robotics.allocation.tables import ChainMemo
-from p2p_core.robotics.cell import Workcell, resolve_cell
+from p2p_core.robotics.cell import Workcell
+from p2p_core.robotics.cell_files import resolve_cell
 from p2p_core.robotics.ik import IKOptions
+from p2p_core.robotics.run_workcell import check_same_cell
 
 
 class MilpParams(BaseModel):
@@ -27,7 +31,8 @@ class MilpParams(BaseModel):
 
     cell: str | None = Field(
         default=None,
-        description="cell YAML path, or a name in configs/cells/ (default gp4_dual)",
+        description="deprecated: set the run's workcell.cell instead; used only when no "
+        "workcell is handed to allocate (a cell YAML path, or a shipped cell's name)",
     )
     time_limit_s: float = Field(default=10.0, gt=0, description="HiGHS time limit")
     balance_window: int = Field(default=2, ge=1, description="steps per load-balance window")
@@ -77,16 +82,34 @@ class MilpAllocator:
 
     def __init__(self, params: MilpParams | None = None):
         self.params = params or MilpParams()
-        self._cell: Workcell | None = None
+        self._own_cell: Workcell | None = None
+        # (the cell handed in, it with this allocator's IK options): asked again per call
+        self._given: tuple[Workcell, Workcell] | None = None
         # this allocator's cell's solved chains: a re-allocation asks for the same ones
         self._chains = ChainMemo()
 
     @property
+    def ik(self) -> IKOptions:
+        return IKOptions(n_seeds=self.params.ik_seeds, seed=self.params.ik_seed)
+
+    @property
     def cell(self) -> Workcell:
-        if self._cell is None:
-            ik = IKOptions(n_seeds=self.params.ik_seeds, seed=self.params.ik_seed)
-            self._cell = Workcell.load(resolve_cell(self.params.cell), ik=ik)
-        return self._cell
+        """The cell this allocator reads itself, where none is handed in."""
+        if self._own_cell is None:
+            self._own_cell = Workcell.load(resolve_cell(self.params.cell), ik=self.ik)
+        return self._own_cell
+
+    def cell_for(self, workcell: Workcell | None) -> Workcell:
+        """The cell to allocate in: the one handed in (with this allocator's IK options),
+        else its own; ``params.cell`` naming another cell than the one handed in is an
+        error, not a silent choice."""
+        if workcell is None:
+            return self.cell
+        if self._given is None or self._given[0] is not workcell:
+            check_same_cell("allocator milp", self.params.cell, workcell)
+            self._given = (workcell, workcell.with_ik(self.ik))
+            self._chains = ChainMemo()  # solved chains belong to one cell
+        return self._given[1]
 
     def options(self, avoid: tuple[AvoidedChoice, ...] = ()) -> AllocationOptions:
         p = self.params
@@ -108,8 +131,10 @@ class MilpAllocator:
         )
 
     def allocate(self, design: BrickDesign, sequence: AssemblySequence,
-                 avoid: tuple[AvoidedChoice, ...] = ()) -> TaskPlan:
-        return allocate(design, sequence, self.cell, self.options(avoid))
+                 avoid: tuple[AvoidedChoice, ...] = (), *,
+                 workcell: Workcell | None = None) -> TaskPlan:
+        """The task plan in ``workcell`` (the run's), else in this allocator's own cell."""
+        return allocate(design, sequence, self.cell_for(workcell), self.options(avoid))
 
 
 __all__ = ["MilpAllocator", "MilpParams"]

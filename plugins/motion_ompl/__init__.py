@@ -91,19 +91,24 @@ class RRTConnectPlanner:
         )
 
     def plan(self, design: BrickDesign, task_plan: TaskPlan, world: CollisionWorld,
-             seed: int) -> MotionPlan:
+             seed: int, *, workcell: Workcell | None = None) -> MotionPlan:
+        """The motion plan in ``workcell`` (the run's), else in the task plan's cell."""
         began = time.perf_counter()
         if not task_plan.feasible:
             return MotionPlan(found=False, planner=self.name, seed=seed, design=design,
                               failure=f"the task plan is infeasible: {task_plan.reason}",
                               time_s=time.perf_counter() - began)
-        cell = _cell_of(task_plan)
+        cell = workcell if workcell is not None else _cell_of(task_plan)
+        if task_plan.cell and task_plan.cell != cell.name:
+            raise StageError(f"the task plan was allocated in cell {task_plan.cell!r} but the "
+                             f"run's workcell is {cell.name!r}", stage="motion",
+                             plugin=self.name)
         if world.name != cell.name:
             raise StageError(f"the collision world models cell {world.name!r} but the task "
                              f"plan is for cell {cell.name!r}", stage="motion",
                              plugin=self.name)
         settings = self.settings()
-        moves = self._tool_moves(cell, task_plan)
+        moves = self._tool_moves(cell)
         if self.params.probe_first:
             probe = SequentialPlanner(world, task_plan, design, cell,
                                       replace(settings, probe=True), seed, self.name,
@@ -116,16 +121,16 @@ class RRTConnectPlanner:
             self.params.parts, self.params.workers)
         return result.model_copy(update={"time_s": time.perf_counter() - began})
 
-    def _tool_moves(self, cell: Workcell, task_plan: TaskPlan
-                    ) -> BoundedMemo[tuple[int, bytes, bytes], Array | None]:
-        key = f"{cell.name}|{task_plan.cell_file}"
+    def _tool_moves(self, cell: Workcell) -> BoundedMemo[tuple[int, bytes, bytes], Array | None]:
+        key = f"{cell.name}|{cell.path}"
         if key not in self._moves:
             self._moves[key] = BoundedMemo(MAX_TOOL_MOVES)
         return self._moves[key]
 
 
 def _cell_of(task_plan: TaskPlan) -> Workcell:
-    """The task plan's cell: its recorded file when it still exists, else by name."""
+    """The task plan's cell, where none is handed in: its recorded file when it still exists,
+    else by name."""
     if task_plan.cell_file and Path(task_plan.cell_file).exists():
         return Workcell.load(task_plan.cell_file)
     return Workcell.load(resolve_cell(task_plan.cell or None))

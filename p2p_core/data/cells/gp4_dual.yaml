@@ -1,5 +1,6 @@
 # Two GP4-like arms facing each other across one 48 x 48 stud baseplate.
-# Facts: ../shared/reference/workcell.md; modelling choices: docs/workcell.md.
+# Facts: the project's reference/workcell.md; modelling choices: docs/workcell.md. Shipped with
+# p2p as package data (p2p_core/data/cells/): a run names another cell in its `workcell:` section.
 # World frame: robot r1's mounting point, x towards r2, z up. Lengths in metres.
 name: gp4_dual
 description: two GP4-like arms, 0.88 m apart, one 48x48 plate for building and supply
