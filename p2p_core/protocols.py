@@ -2,7 +2,12 @@
 
 Every plugin class is built as ``PluginClass(params)`` where ``params`` is an instance of the
 plugin's own ``Params`` model (a pydantic model; plugins without settings use
-:class:`p2p_core.registry.NoParams`). The docstrings below are the plugin author's manual.
+:class:`p2p_core.registry.NoParams`). The docstrings below are the plugin author's manual
+(``docs/plugins.md`` adds the artifacts' required fields and the conformance suites,
+:mod:`p2p_core.testing`).
+
+This module depends on the artifacts and the plain types of :mod:`p2p_core.contract_types`
+only, never on an engine (the planners, the search, the physics).
 """
 
 from __future__ import annotations
@@ -25,10 +30,8 @@ from p2p_core.artifacts.execution import Detection, RecoveryAction
 from p2p_core.artifacts.stability import StabilityRequest, StabilityVariant
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign, Inventory, WorldSize
-from p2p_core.motion.scene import Scene
-from p2p_core.robotics.spatial import Array
-
-Joints = Sequence[float] | Array  # one configuration of an arm, radians
+from p2p_core.contract_types import Array, Scene
+from p2p_core.contract_types import Joints as Joints  # also importable from here, as before
 
 
 class GenerationConstraints(Protocol):
@@ -195,40 +198,62 @@ class Allocator(Protocol):
 
 
 @runtime_checkable
-class CollisionWorld(Protocol):
-    """The geometry the motion stages plan against; built by a robot backend
-    (:meth:`RobotBackend.world`) and injected into planners and schedulers, never imported.
+class WorldQueries(Protocol):
+    """What both motion stages ask of the collision world (see :class:`CollisionWorld`).
 
-    A world holds the cell (arms, plate, table) and one :class:`~p2p_core.motion.scene.Scene`
-    at a time (:meth:`set_scene`): the bricks on the plate as boxes, the box each arm holds
-    (it moves with the tool), where every arm stands, and per arm the keys its tool and held
-    brick may touch (a skill's contact set, e.g. the brick being pressed and its neighbours:
-    these pairs are not checked at all). Everything else is checked with a clearance margin:
+    A world holds the cell (arms, plate, table) and one :class:`~p2p_core.contract_types.
+    Scene` at a time (:meth:`set_scene`): the bricks on the plate as boxes, the box each arm
+    holds (it moves with the tool), where every arm stands, and per arm the keys its tool
+    and held brick may touch (a skill's contact set, e.g. the brick being pressed and its
+    neighbours: these pairs are not checked at all). Everything else is checked with a
+    clearance margin:
 
     - ``scene_margin_m``: arm links and held bricks against the plate, table, bricks on the
       plate and the arm's own non-adjacent links;
     - ``arm_margin_m``: one arm (with its held brick) against another.
 
-    ``valid(arm, q)``: ``arm`` at ``q`` keeps both margins against the scene and the other
-    arms at the scene's ``arm_q``. ``valid_motion``: the straight joint-space motion keeps
-    them at every sample ``resolution_m`` apart (displacement of any point), so the whole
-    motion keeps at least the margin less half the resolution (``others=False``: against
-    the scene only); ``valid_edge`` gives the same answer without locating the first invalid
-    sample (what a planner's edge check needs). ``valid_pairs(qa, qb)``: arms
-    0 and 1 at rows of ``qa``/``qb`` with the scene's held bricks, arm-to-arm only (no scene),
-    with ``margin_m`` (default ``arm_margin_m``). ``link_boxes``: conservative axis-aligned
-    boxes ``[xmin, ymin, zmin, xmax, ymax, zmax]`` of every collision body of the arm (held
-    brick included) for broad-phase culling. ``lever_arms``: per joint, an upper bound (m per
-    rad) on how fast any point of the arm (and anything it may hold) moves, for any
-    configuration. ``body_points``: corners ``(N, P, 3)`` of boxes around every collision
-    body (held brick included) at each configuration; between two configurations no point
-    of the arm moves farther than the farthest-moving corner.
+    ``valid_many(arm, qs)``: per row of ``qs``, whether ``arm`` there keeps both margins
+    against the scene and the other arms at the scene's ``arm_q`` (``others=False``: against
+    the scene only). ``valid_edge``: whether the straight joint-space motion keeps them at
+    every sample ``resolution_m`` apart (displacement of any point). ``lever_arms``: per
+    joint, an upper bound (m per rad) on how fast any point of the arm (and anything it may
+    hold) moves, for any configuration. ``body_points``: corners ``(N, P, 3)`` of boxes
+    around every collision body (held brick included) at each configuration; between two
+    configurations no point of the arm moves farther than the farthest-moving corner.
+    """
+
+    arm_margin_m: float
+
+    def set_scene(self, scene: Scene) -> None: ...
+
+    def tool_pose(self, arm: int, q: Joints) -> Array: ...
+
+    def valid_many(self, arm: int, qs: Array, others: bool = True) -> Array: ...
+
+    def valid_edge(self, arm: int, q0: Joints, q1: Joints, others: bool = True) -> bool:
+        """Whether the straight motion is free, without locating its first invalid sample
+        (what a planner's edge check needs)."""
+        ...
+
+    def lever_arms(self, arm: int) -> Array: ...
+
+    def body_points(self, arm: int, qs: Array) -> Array: ...
+
+
+@runtime_checkable
+class PlannerWorld(WorldQueries, Protocol):
+    """The world as a :class:`MotionPlanner` sees it: the queries both stages share, plus
+    the arms' joints and limits and single-configuration and single-motion checks.
+
+    ``name`` is the cell's name (a planner refuses a world of another cell than its task
+    plan's). ``valid(arm, q)``: ``arm`` at ``q`` keeps both margins. ``valid_motion``: the
+    straight motion keeps them at every sample ``resolution_m`` apart, so the whole motion
+    keeps at least the margin less half the resolution; it also says where the first
+    invalid sample is.
     """
 
     name: str
-    n_arms: int
     scene_margin_m: float
-    arm_margin_m: float
     resolution_m: float
 
     def joint_names(self, arm: int) -> tuple[str, ...]: ...
@@ -237,13 +262,7 @@ class CollisionWorld(Protocol):
         """Lower, upper (rad) and velocity (rad/s) limits per joint."""
         ...
 
-    def tool_pose(self, arm: int, q: Joints) -> Array: ...
-
-    def set_scene(self, scene: Scene) -> None: ...
-
     def valid(self, arm: int, q: Joints) -> bool: ...
-
-    def valid_many(self, arm: int, qs: Array, others: bool = True) -> Array: ...
 
     def valid_motion(self, arm: int, q0: Joints, q1: Joints,
                      others: bool = True) -> tuple[bool, float]:
@@ -251,21 +270,35 @@ class CollisionWorld(Protocol):
         sample (1.0 when valid). ``others=False`` leaves the other arms out."""
         ...
 
-    def valid_edge(self, arm: int, q0: Joints, q1: Joints, others: bool = True) -> bool:
-        """``valid_motion``'s first value alone: where a planner only needs to know whether
-        an edge is free, the world need not search for its first invalid sample."""
-        ...
 
-    def valid_pair(self, qa: Joints, qb: Joints,
-                   margin_m: float | None = None) -> bool: ...
+@runtime_checkable
+class SchedulerWorld(WorldQueries, Protocol):
+    """The world as a :class:`PlanScheduler` sees it: the queries both stages share, plus
+    the arm-to-arm pair checks and broad-phase boxes it builds the plan graph's edges from.
+
+    ``valid_pairs(qa, qb)``: arms 0 and 1 at rows of ``qa``/``qb`` with the scene's held
+    bricks, arm-to-arm only (no scene), with ``margin_m`` (default ``arm_margin_m``).
+    ``link_boxes``: conservative axis-aligned boxes ``[xmin, ymin, zmin, xmax, ymax, zmax]``
+    of every collision body of the arm (held brick included) for broad-phase culling.
+    """
 
     def valid_pairs(self, qa: Array, qb: Array, margin_m: float | None = None) -> Array: ...
 
     def link_boxes(self, arm: int, qs: Array) -> Array: ...
 
-    def lever_arms(self, arm: int) -> Array: ...
 
-    def body_points(self, arm: int, qs: Array) -> Array: ...
+@runtime_checkable
+class CollisionWorld(PlannerWorld, SchedulerWorld, Protocol):
+    """The geometry the motion stages plan against; built by a robot backend
+    (:meth:`RobotBackend.world`) and injected into planners and schedulers, never imported.
+
+    A backend's world serves both stages: it is a :class:`PlannerWorld` and a
+    :class:`SchedulerWorld` (the methods are documented there and in
+    :class:`WorldQueries`), with ``n_arms`` arms. Planners and schedulers type what they
+    receive with their own view, so a world made for one stage alone needs only its view.
+    """
+
+    n_arms: int
 
 
 @runtime_checkable
@@ -275,12 +308,14 @@ class MotionPlanner(Protocol):
     One arm moves at a time (the sequential plan); every motion is checked in ``world``
     (scene updated as bricks are picked, placed and handed over). A step that cannot be
     planned gives ``found=False`` with ``failure`` naming the step and skill, never an
-    exception. A fixed ``seed`` gives the same plan.
+    exception. A fixed ``seed`` gives the same plan. A transit that takes an arm to its home
+    configuration has ``goal`` :data:`~p2p_core.contract_types.HOME_GOAL`: the scheduler may
+    skip such a visit.
     """
 
     name: str
 
-    def plan(self, design: BrickDesign, task_plan: TaskPlan, world: CollisionWorld,
+    def plan(self, design: BrickDesign, task_plan: TaskPlan, world: PlannerWorld,
              seed: int) -> MotionPlan: ...
 
 
@@ -288,13 +323,15 @@ class MotionPlanner(Protocol):
 class PlanScheduler(Protocol):
     """``p2p.schedulers``: the temporal plan graph of a motion plan, and its schedule.
 
-    ``world`` answers the pair checks between the two arms' configurations.
+    ``world`` answers the pair checks between the two arms' configurations. Transits whose
+    ``goal`` is :data:`~p2p_core.contract_types.HOME_GOAL` are home visits the schedule may
+    skip where the arm need not go home.
     """
 
     name: str
 
     def build(self, task_plan: TaskPlan, motion_plan: MotionPlan,
-              world: CollisionWorld) -> TemporalPlanGraph: ...
+              world: SchedulerWorld) -> TemporalPlanGraph: ...
 
 
 @runtime_checkable

@@ -7,18 +7,23 @@ held brick (``allowed_held``) may touch: a skill's contact sets
 (:mod:`p2p_core.motion.geometry`); ``arm{a}:tool`` / ``arm{a}:held`` name another arm's
 tool and held brick (a handover, a supported press).
 
+:class:`Box`, :class:`Held` and :class:`Scene` are defined in :mod:`p2p_core.contract_types`
+(the plugin contract's types) and imported from here as before.
+
 :class:`SceneTracker` replays :class:`~p2p_core.artifacts.motion.SceneEvent` s in order.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field, replace
-from functools import cached_property
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from p2p_core.artifacts.motion import Pose, SceneBox, SceneEvent
+from p2p_core.contract_types import Box as Box
+from p2p_core.contract_types import Held as Held
+from p2p_core.contract_types import Scene as Scene
 from p2p_core.robotics.spatial import (
     Array,
     invert,
@@ -26,54 +31,6 @@ from p2p_core.robotics.spatial import (
     pose,
     quaternion_to_matrix,
 )
-
-
-@dataclass(frozen=True, eq=False)
-class Box:
-    key: str
-    size: tuple[float, float, float]
-    pose: Array
-
-    @cached_property
-    def content(self) -> bytes:
-        """Key, size and pose as bytes: what a world's answers are kept by (a scene's
-        boxes are the same objects from one scene to the next, so this is worked out once)."""
-        return f"{self.key}:{self.size}".encode() + np.asarray(self.pose, dtype=float).tobytes()
-
-
-@dataclass(frozen=True, eq=False)
-class Held:
-    """A box moving with an arm's tool: ``tool_from_box`` is its pose in the tool frame."""
-
-    key: str
-    size: tuple[float, float, float]
-    tool_from_box: Array
-
-    @cached_property
-    def content(self) -> bytes:
-        return (f"{self.key}:{self.size}".encode()
-                + np.asarray(self.tool_from_box, dtype=float).tobytes())
-
-    def world_pose(self, tool: Array) -> Array:
-        result: Array = tool @ self.tool_from_box
-        return result
-
-
-@dataclass(frozen=True, eq=False)
-class Scene:
-    boxes: tuple[Box, ...] = ()
-    held: tuple[Held | None, ...] = ()
-    arm_q: tuple[tuple[float, ...], ...] = ()
-    allowed: tuple[frozenset[str], ...] = ()
-    allowed_held: tuple[frozenset[str], ...] = ()
-
-    def with_arm(self, arm: int, q: Sequence[float]) -> Scene:
-        arm_q = list(self.arm_q)
-        arm_q[arm] = tuple(float(v) for v in q)
-        return replace(self, arm_q=tuple(arm_q))
-
-    def with_held(self, held: Sequence[Held | None]) -> Scene:
-        return replace(self, held=tuple(held))
 
 
 def arm_part(arm: int, part: str) -> str:

@@ -8,12 +8,10 @@ fixed-axis roll-pitch-yaw, ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)``; quaternions a
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
-Array = npt.NDArray[Any]
+from p2p_core.contract_types import Array as Array  # defined beside the plugin contract
 
 
 def rot_x(angle: float) -> Array:

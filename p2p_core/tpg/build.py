@@ -31,7 +31,7 @@ import numpy as np
 from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
 from p2p_core.artifacts.tpg import TemporalPlanGraph, TPGEdge, TPGNode
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.tpg.collisions import PairStats, collision_edges, node_boxes
 from p2p_core.tpg.graph import Edge, reduce_edges, topological_order
 from p2p_core.tpg.home_skip import HomeSkipOptions, HomeSkips, skip_homes
@@ -119,7 +119,7 @@ def critical_path(nodes: PlanNodes, schedule: Schedule) -> list[int]:
     return path
 
 
-def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
+def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: SchedulerWorld,
               options: TPGOptions | None = None) -> TemporalPlanGraph:
     options = options or TPGOptions()
     began = time.perf_counter()
@@ -152,7 +152,7 @@ def build_tpg(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
                                   "home_skip_saved_s": round(skips.saved_s, 6)})
 
 
-def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, margin: float,
+def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: SchedulerWorld, margin: float,
                options: TPGOptions, stats: PairStats, nodes: PlanNodes, edges: list[Edge],
                schedule: Schedule, settled: frozenset[int]) -> ShortcutResult | None:
     if not options.shortcuts.enabled:
@@ -167,7 +167,7 @@ def _shortcuts(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld, mar
 
 
 def _graph(task_plan: TaskPlan, plan: MotionPlan, segments: list[MotionSegment],
-           world: CollisionWorld, margin: float, stats: PairStats, workers: int
+           world: SchedulerWorld, margin: float, stats: PairStats, workers: int
            ) -> tuple[PlanNodes, list[Edge], int, int, Schedule] | None:
     nodes = build_nodes(plan, segments)
     tasks = task_edges(nodes, task_plan)

@@ -26,7 +26,7 @@ from functools import partial
 import numpy as np
 
 from p2p_core.motion.scene import Held, Scene
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.robotics.spatial import Array, boxes_overlap, near_body_pairs
 from p2p_core.side_by_side import run_side_by_side
 from p2p_core.tpg.graph import Edge, latest_predecessors
@@ -56,7 +56,7 @@ class PairStats:
             self.scenes[key] = self.scenes.get(key, 0) + count
 
 
-def node_boxes(world: CollisionWorld, nodes: PlanNodes) -> NodeBoxes:
+def node_boxes(world: SchedulerWorld, nodes: PlanNodes) -> NodeBoxes:
     """Body boxes of every node, the held box included where the node carries one (a node
     without one gets an empty box far below the world)."""
     out = []
@@ -91,7 +91,7 @@ def _single_precision(boxes: Array) -> Array:
     return out
 
 
-def _set_loads(world: CollisionWorld, nodes: PlanNodes, loads: dict[int, NodeLoad]) -> None:
+def _set_loads(world: SchedulerWorld, nodes: PlanNodes, loads: dict[int, NodeLoad]) -> None:
     """Give the world the held boxes and contact sets of these nodes (no bricks: the graph
     checks arm against arm only). Skipped when the world already has them."""
     key = tuple(sorted((arm, load.key()) for arm, load in loads.items()))
@@ -191,7 +191,7 @@ def seen_side_by_side(nodes: PlanNodes, i: int, j: int, u_nodes: Array, v_nodes:
     return out
 
 
-def collision_edges(world: CollisionWorld, nodes: PlanNodes, task_edges: list[Edge],
+def collision_edges(world: SchedulerWorld, nodes: PlanNodes, task_edges: list[Edge],
                     margin: float, boxes: NodeBoxes, stats: PairStats,
                     workers: int = 1) -> list[Edge]:
     """The collision edges, found run by run (:func:`independent_runs`), the largest runs
@@ -252,7 +252,7 @@ def independent_runs(nodes: PlanNodes, ordered: dict[tuple[int, int], Array]
     return runs
 
 
-def _run_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, margin: float,
+def _run_edges(world: SchedulerWorld, nodes: PlanNodes, boxes: NodeBoxes, margin: float,
                ordered: Array, run: SegmentRun) -> tuple[list[tuple[int, Edge]], PairStats]:
     """The collision edges into a run's segments, each with its segment's index."""
     j = run.arm
@@ -276,7 +276,7 @@ def _run_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, margin
     return found, stats
 
 
-def _segment_edges(world: CollisionWorld, nodes: PlanNodes, boxes: NodeBoxes, i: int, j: int,
+def _segment_edges(world: SchedulerWorld, nodes: PlanNodes, boxes: NodeBoxes, i: int, j: int,
                    lower: int, upper: int, first: int, last: int, before: Array,
                    margin: float, stats: PairStats) -> list[Edge]:
     box_i = boxes.boxes[i][lower:upper]
@@ -400,7 +400,7 @@ def _floors(latest: Array, done: Array, before: Array) -> Array:
     return result
 
 
-def _exact(world: CollisionWorld, nodes: PlanNodes, i: int, j: int, u_nodes: Array,
+def _exact(world: SchedulerWorld, nodes: PlanNodes, i: int, j: int, u_nodes: Array,
            v_nodes: Array, margin: float, stats: PairStats) -> Array:
     """Which pairs collide (fail the world's arm-to-arm test), scene by scene."""
     chain_i, chain_j = nodes.arms[i], nodes.arms[j]

@@ -43,8 +43,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from p2p_core.artifacts.motion import MotionPlan, MotionSegment
+from p2p_core.contract_types import HOME_GOAL
 from p2p_core.motion.scene import Scene, SceneTracker, box_from_artifact
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.robotics.spatial import Array
 from p2p_core.tpg.moves import (
     polyline_duration,
@@ -83,7 +84,7 @@ class HomeSkips:
     saved_s: float = 0.0  # the arms' busy time, summed
 
 
-def skip_homes(plan: MotionPlan, world: CollisionWorld, margin: float,
+def skip_homes(plan: MotionPlan, world: SchedulerWorld, margin: float,
                options: HomeSkipOptions, restock_s: dict[str, float] | None = None
                ) -> HomeSkips:
     """``restock_s``: per station slot (``supply:N``), the operator's time to refill it."""
@@ -130,7 +131,7 @@ def _visits(segments: list[MotionSegment]) -> list[_Visit]:
     for chain in by_arm.values():
         for position, index in enumerate(chain):
             segment = segments[index]
-            if segment.kind != "transit" or segment.goal != "home" or segment.events:
+            if segment.kind != "transit" or segment.goal != HOME_GOAL or segment.events:
                 continue
             after = position + 1
             while after < len(chain) and segments[chain[after]].kind == "dwell" \
@@ -139,12 +140,12 @@ def _visits(segments: list[MotionSegment]) -> list[_Visit]:
             if after >= len(chain):
                 continue
             onward = segments[chain[after]]
-            if onward.kind == "transit" and onward.goal != "home" and not onward.events:
+            if onward.kind == "transit" and onward.goal != HOME_GOAL and not onward.events:
                 found.append(_Visit(index, tuple(chain[position + 1:after]), chain[after]))
     return found
 
 
-def _try_skip(plan: MotionPlan, world: CollisionWorld, margin: float,
+def _try_skip(plan: MotionPlan, world: SchedulerWorld, margin: float,
               options: HomeSkipOptions, segments: list[MotionSegment], visit: _Visit,
               tracker: SceneTracker, q: list[Array], other_as_planned: bool
               ) -> list[MotionSegment] | None:
@@ -197,7 +198,7 @@ def _unchecked(home: MotionSegment, moved: MotionSegment, way: Array) -> Array:
     return samples[via:]
 
 
-def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment],
+def _stays_clear(world: SchedulerWorld, margin: float, trial: list[MotionSegment],
                  visit: _Visit, tracker: SceneTracker, q: list[Array], goal: Array) -> bool:
     """Rule 3: the arm waiting at ``goal`` while the other arm runs until the next transit.
     The other arm's samples go to the world a run at a time: segments with the same contact
@@ -243,7 +244,7 @@ def _stays_clear(world: CollisionWorld, margin: float, trial: list[MotionSegment
     return run_clear()
 
 
-def _pairs_clear(world: CollisionWorld, arm: int, samples: Array, still: Array,
+def _pairs_clear(world: SchedulerWorld, arm: int, samples: Array, still: Array,
                  margin: float) -> bool:
     others = np.repeat(still[None], len(samples), axis=0)
     qa, qb = (samples, others) if arm == 0 else (others, samples)

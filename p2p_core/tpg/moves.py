@@ -19,7 +19,7 @@ from p2p_core.motion.timing import (
     straight_profile,
     thin_samples,
 )
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.robotics.spatial import Array
 
 
@@ -31,7 +31,7 @@ def polyline_duration(plan: MotionPlan, arm: int, vertices: Array) -> float:
                for start, end in itertools.pairwise(np.asarray(vertices, dtype=float)))
 
 
-def timed_polyline(plan: MotionPlan, world: CollisionWorld, arm: int, vertices: Array
+def timed_polyline(plan: MotionPlan, world: SchedulerWorld, arm: int, vertices: Array
                    ) -> tuple[Array, Array]:
     """Times ``(k,)`` and joints ``(k, n)`` of the polyline, at rest at every vertex."""
     velocity = np.asarray(plan.velocity_limits_rad_s[arm])
@@ -51,7 +51,7 @@ def timed_polyline(plan: MotionPlan, world: CollisionWorld, arm: int, vertices: 
     return np.concatenate(times), np.concatenate(positions)
 
 
-def polyline_segment(plan: MotionPlan, world: CollisionWorld, segment: MotionSegment,
+def polyline_segment(plan: MotionPlan, world: SchedulerWorld, segment: MotionSegment,
                      vertices: Array, message: str) -> MotionSegment:
     """``segment`` moving along the polyline instead (same skill, arm, contact sets)."""
     times, positions = timed_polyline(plan, world, segment.arm, vertices)

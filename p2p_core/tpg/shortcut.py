@@ -26,7 +26,7 @@ import numpy as np
 from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
 from p2p_core.motion.scene import SceneTracker, box_from_artifact
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.tpg.collisions import PairStats, _pairs_near, _set_loads
 from p2p_core.tpg.graph import Edge, latest_predecessors
 from p2p_core.tpg.moves import polyline_segment
@@ -55,7 +55,7 @@ class ShortcutResult:
 Rebuild = Callable[[list[MotionSegment]], "tuple[PlanNodes, list[Edge], Schedule] | None"]
 
 
-def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWorld,
+def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: SchedulerWorld,
                       margin: float, options: ShortcutOptions, nodes: PlanNodes,
                       edges: list[Edge], schedule: Schedule,
                       critical: Callable[[PlanNodes, Schedule], list[int]],
@@ -100,7 +100,7 @@ def shortcut_critical(task_plan: TaskPlan, plan: MotionPlan, world: CollisionWor
                           start_makespan - schedule.makespan)
 
 
-def _straight(plan: MotionPlan, world: CollisionWorld, segment: MotionSegment,
+def _straight(plan: MotionPlan, world: SchedulerWorld, segment: MotionSegment,
               options: ShortcutOptions) -> MotionSegment | None:
     trajectory = segment.trajectory
     assert trajectory is not None
@@ -113,7 +113,7 @@ def _straight(plan: MotionPlan, world: CollisionWorld, segment: MotionSegment,
     return straight
 
 
-def _env_free(plan: MotionPlan, world: CollisionWorld, segments: list[MotionSegment],
+def _env_free(plan: MotionPlan, world: SchedulerWorld, segments: list[MotionSegment],
               index: int, straight: MotionSegment) -> bool:
     tracker = SceneTracker.start(len(plan.arms), [box_from_artifact(b) for b in plan.scene])
     for segment in segments[:index]:
@@ -128,7 +128,7 @@ def _env_free(plan: MotionPlan, world: CollisionWorld, segments: list[MotionSegm
                             others=False)
 
 
-def _arms_free(world: CollisionWorld, nodes: PlanNodes, edges: list[Edge], index: int,
+def _arms_free(world: SchedulerWorld, nodes: PlanNodes, edges: list[Edge], index: int,
                straight: MotionSegment, margin: float, stats: PairStats) -> bool:
     """No sample of the new move near a node of the other arm that may run with it."""
     if len(nodes.arms) != 2:

@@ -34,7 +34,7 @@ from p2p_core.artifacts.motion import MotionPlan, MotionSegment
 from p2p_core.artifacts.taskplan import TaskPlan
 from p2p_core.artifacts.tpg import TemporalPlanGraph
 from p2p_core.motion.scene import Box, Held, Scene, pose_to_matrix, restocked_box
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.robotics.spatial import Array, invert
 
 
@@ -112,7 +112,7 @@ class _Timeline:
 
 
 def verify_execution(task_plan: TaskPlan, plan: MotionPlan, tpg: TemporalPlanGraph,
-                     world: CollisionWorld, *, dt_s: float = 0.01,
+                     world: SchedulerWorld, *, dt_s: float = 0.01,
                      position_tolerance_m: float = 0.001,
                      angle_tolerance_rad: float = 0.0175) -> ExecutionCheck:
     check = ExecutionCheck()
@@ -183,7 +183,7 @@ def _instants(runs: list[_Run], dt_s: float) -> Array:
     return result
 
 
-def _sweep(plan: MotionPlan, runs: list[_Run], timeline: _Timeline, world: CollisionWorld,
+def _sweep(plan: MotionPlan, runs: list[_Run], timeline: _Timeline, world: SchedulerWorld,
            dt_s: float, check: ExecutionCheck) -> dict[str, Box]:
     boxes: dict[str, Box] = {b.key: Box(b.key, b.size_m, pose_to_matrix(b.pose))
                              for b in plan.scene}
@@ -209,7 +209,7 @@ def _sweep(plan: MotionPlan, runs: list[_Run], timeline: _Timeline, world: Colli
 
 
 def _apply(run: _Run, timeline: _Timeline, boxes: dict[str, Box], held: list[Held | None],
-           world: CollisionWorld) -> None:
+           world: SchedulerWorld) -> None:
     """A segment's events, with box poses recomputed from the tool poses at its end."""
     arm = run.segment.arm
     tool = world.tool_pose(arm, tuple(run.positions[-1]))
@@ -234,7 +234,7 @@ def _apply(run: _Run, timeline: _Timeline, boxes: dict[str, Box], held: list[Hel
             held[arm] = None
 
 
-def _flush(times: list[float], world: CollisionWorld, boxes: dict[str, Box],
+def _flush(times: list[float], world: SchedulerWorld, boxes: dict[str, Box],
            held: list[Held | None], timeline: _Timeline, check: ExecutionCheck) -> None:
     """Check a run of instants during which no box appears, moves or changes hands."""
     if not times:

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pydantic import BaseModel, ConfigDict, Field
 
 from p2p_core.artifacts import MotionPlan, TaskPlan, TemporalPlanGraph
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import SchedulerWorld
 from p2p_core.tpg import HomeSkipOptions, ShortcutOptions, TPGOptions, build_tpg
 
 
@@ -59,7 +59,7 @@ class TpgScheduler:
         )
 
     def build(self, task_plan: TaskPlan, motion_plan: MotionPlan,
-              world: CollisionWorld) -> TemporalPlanGraph:
+              world: SchedulerWorld) -> TemporalPlanGraph:
         return build_tpg(task_plan, motion_plan, world, self.options())
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from p2p_core.artifacts.taskplan import SkillCall, SkillDependency, SkillName, TaskStep, Waypoint
+from p2p_core.contract_types import HOME_GOAL
 from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice
 from p2p_core.robotics.allocation.problem import Problem, StepSpec
 from p2p_core.robotics.allocation.tables import ChainResult
@@ -67,7 +68,7 @@ class _Builder:
         robot = self.problem.cell.arms[arm]
         home = robot.fk_world(robot.home_q)
         waypoint = Waypoint(
-            name="home",
+            name=HOME_GOAL,  # the planner's transit here ends at this name: a home visit
             position_m=tuple(float(v) for v in home[:3, 3]),
             quaternion_xyzw=tuple(float(v) for v in matrix_to_quaternion(home[:3, :3])),
             q_rad=tuple(float(v) for v in robot.home_q),
