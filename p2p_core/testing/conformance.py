@@ -1,7 +1,8 @@
-"""Conformance suites: behaviour every plugin of a stage must show.
+"""Conformance suite of ``p2p.stability`` plugins, and the designs the suites share.
 
 Subclass the suite of your stage in your tests and provide its fixture (see the package
-docstring). The suites use only small hand-made designs, so they run in a second or two.
+docstring; :data:`p2p_core.testing.suites.SUITES` names the suite of every stage). The
+suites use only small hand-made designs, so they run in a second or two.
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from typing import Any
 from p2p_core.artifacts import StabilityReport
 from p2p_core.artifacts.stability import StabilityRequest, VirtualLoad
 from p2p_core.bricks import Brick, BrickDesign
+from p2p_core.protocols import StabilityChecker
+from p2p_core.testing.invariants import check_stability_report
 
 
 def _design(*specs: tuple[int, int, int, int, int]) -> BrickDesign:
@@ -19,10 +22,21 @@ def _design(*specs: tuple[int, int, int, int, int]) -> BrickDesign:
 
 TOWER = _design((2, 4, 0, 0, 0), (2, 4, 0, 0, 1), (2, 4, 0, 0, 2))
 FLOATING = _design((2, 4, 0, 0, 0), (2, 2, 6, 6, 2))
+# brick 1 hangs off brick 0 by one stud row, brick 2 rests on both: linked, heavily loaded
+OVERHANG = _design((2, 4, 0, 0, 0), (2, 4, 1, 3, 1), (2, 2, 0, 2, 2))
 
 
 class StabilityConformance:
     """Every ``p2p.stability`` plugin. Fixture: ``checker``."""
+
+    def test_it_is_a_stability_checker_with_a_name(self, checker: Any) -> None:
+        assert isinstance(checker, StabilityChecker) and checker.name
+
+    def test_every_report_keeps_the_report_rules(self, checker: Any) -> None:
+        """Scores per brick, failing ones named, stable only when solved, and the
+        floating-brick rule: a brick with no stud chain to the plate always fails."""
+        for design in (TOWER, FLOATING, OVERHANG, BrickDesign()):
+            check_stability_report(checker.check(design), design)
 
     def test_a_tower_on_the_plate_is_stable_with_a_score_per_brick(self, checker: Any) -> None:
         report = checker.check(TOWER)
@@ -49,4 +63,4 @@ class StabilityConformance:
         assert report.scores == ()
 
 
-__all__ = ["FLOATING", "TOWER", "StabilityConformance"]
+__all__ = ["FLOATING", "OVERHANG", "TOWER", "StabilityConformance"]
