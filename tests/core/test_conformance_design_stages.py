@@ -1,4 +1,5 @@
-"""The built-in generators, ranker, sequencer and repairer pass their stage's conformance
+"""The built-in generators, ranker, sequencer and repairer (and the ``lp`` stability
+plugin, whose siblings run the suite in tests/physics) pass their stage's conformance
 suite, as an outside plugin's tests would run it."""
 
 from __future__ import annotations
@@ -9,12 +10,19 @@ from typing import Any
 import pytest
 
 from p2p_core import registry
+from p2p_core.testing.conformance import StabilityConformance
 from p2p_core.testing.design_stages import (
     GeneratorConformance,
     RankerConformance,
     RepairerConformance,
     SequencerConformance,
 )
+
+
+class TestLpStability(StabilityConformance):
+    @pytest.fixture
+    def checker(self) -> Any:
+        return registry.create("stability", "lp")
 
 
 class TestProceduralGenerator(GeneratorConformance):
