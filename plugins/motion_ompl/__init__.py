@@ -20,7 +20,7 @@ from p2p_core.artifacts import MotionPlan, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import StageError
 from p2p_core.memo import BoundedMemo
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.cell import Workcell, resolve_cell
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.parts import plan_in_parts
@@ -90,7 +90,7 @@ class RRTConnectPlanner:
             simplify=p.simplify, timing=p.timing,
         )
 
-    def plan(self, design: BrickDesign, task_plan: TaskPlan, world: CollisionWorld,
+    def plan(self, design: BrickDesign, task_plan: TaskPlan, world: PlannerWorld,
              seed: int, *, workcell: Workcell | None = None) -> MotionPlan:
         """The motion plan in ``workcell`` (the run's), else in the task plan's cell."""
         began = time.perf_counter()
