@@ -32,7 +32,7 @@ from p2p_core.errors import ConfigError, PluginNotFoundError
 from p2p_core.generation.constraints import Constraints
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
 from p2p_core.robotics.cell import Workcell
-from p2p_core.robotics.run_workcell import load_run_workcell, with_workcell
+from p2p_core.robotics.run_workcell import load_run_workcell, needs_workcell, with_workcell
 from p2p_flows.head_budget import HeadCheckBudget, noted_unchecked
 from p2p_flows.head_workers import HeadWorkers
 
@@ -90,6 +90,8 @@ class Stages:
         the file or override that chose it where ``sources`` says.
         ``names_only``: the names alone, importing no plugin."""
         check_plugin_choices(self.config, STAGE_ORDER, names_only=names_only, sources=sources)
+        if not names_only and needs_workcell(self.config):
+            self.workcell()  # the cell file too: a bad one fails before anything runs
 
     def enabled(self, stage: str) -> bool:
         return getattr(self.config, stage) is not None

@@ -32,23 +32,38 @@ def legacy_cell_keys(config: P2PConfig) -> list[tuple[str, str]]:
     return [(key, cell) for key, cell in found if cell is not None]
 
 
-def run_cell_reference(config: P2PConfig) -> str | None:
-    """What names the run's cell: ``workcell.cell``, else an old-style ``params.cell`` (the
-    config's own check has made sure they agree), else None (the default)."""
+# The stages whose plugins work in the cell: a config without them needs none.
+WORKCELL_STAGES = ("allocator", "motion_planner", "robot")
+
+
+def needs_workcell(config: P2PConfig) -> bool:
+    return any(getattr(config, stage) is not None for stage in WORKCELL_STAGES)
+
+
+def run_cell_reference(config: P2PConfig) -> tuple[str, str | None]:
+    """The config key that names the run's cell and its value: ``workcell.cell``, else an
+    old-style ``params.cell`` (the config's own check has made sure they agree), else
+    ``workcell.cell`` None (the default)."""
     legacy = legacy_cell_keys(config)
     if legacy:
         keys = " and ".join(key for key, _ in legacy)
         log.warning("%s: deprecated, the run's workcell is set once, in workcell.cell "
                     "(docs/workcell.md)", keys)
-    if config.workcell.cell is not None:
-        return config.workcell.cell
-    return legacy[0][1] if legacy else None
+    if config.workcell.cell is None and legacy:
+        return legacy[0]
+    return "workcell.cell", config.workcell.cell
 
 
 def load_run_workcell(config: P2PConfig) -> Workcell:
     """The run's workcell, read and validated: a bad file is a one-line
-    :class:`~p2p_core.errors.ConfigError` naming the file and the key."""
-    return Workcell.load(resolve_cell(run_cell_reference(config)))
+    :class:`~p2p_core.errors.ConfigError` naming the file and the key (a missing file: the
+    config key that names it)."""
+    key, reference = run_cell_reference(config)
+    try:
+        path = resolve_cell(reference)
+    except ConfigError as exc:
+        raise ConfigError(f"{key}: {exc}") from None
+    return Workcell.load(path)
 
 
 def check_same_cell(owner: str, reference: str | None, workcell: Workcell) -> None:

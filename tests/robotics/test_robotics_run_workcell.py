@@ -97,8 +97,8 @@ def test_two_different_cells_in_one_config_are_refused_naming_both_keys(tmp_path
         build_config({"workcell": {"cell": other},
                       "allocator": {"name": "milp", "params": {"cell": "gp4_dual"}}})
     # one cell by its name and by its path is one cell
-    same = build_config({"workcell": {"cell": "gp4_dual"},
-                         "robot": {"name": "pybullet", "params": {"cell": str(default_cell_path())}}})
+    by_path = {"name": "pybullet", "params": {"cell": str(default_cell_path())}}
+    same = build_config({"workcell": {"cell": "gp4_dual"}, "robot": by_path})
     assert same.workcell.cell == "gp4_dual"
 
 
@@ -143,3 +143,21 @@ def test_a_plugins_own_cell_must_be_the_one_handed_in(tmp_path):
     with pytest.raises(ConfigError, match=r"allocator milp: params\.cell \(gp4_dual\) is not "
                                           "the run's workcell"):
         allocator.allocate(design, file_order_sequence(design), workcell=other)
+
+
+def test_a_missing_cell_file_fails_before_anything_runs(tmp_path):
+    from p2p_flows.stages import Stages
+
+    from p2p_test_support import run_cli
+
+    config = tmp_path / "c.yaml"
+    config.write_text("workcell: {cell: nowhere/lab.yaml}\n", encoding="utf-8")
+    result = run_cli("check-config", config)
+    assert result.code == 2
+    assert "workcell.cell: cell file nowhere/lab.yaml does not exist" in result.stderr
+    stages = Stages(build_config({"workcell": {"cell": "nowhere/lab.yaml"}}))
+    with pytest.raises(ConfigError, match=r"^workcell\.cell: cell file"):
+        stages.check_choices()  # what p2p run and p2p batch ask before the first stage
+    # a config without allocator, motion planner and robot needs no cell
+    Stages(build_config({"workcell": {"cell": "nowhere/lab.yaml"}, "allocator": None,
+                         "motion_planner": None, "robot": None})).check_choices()

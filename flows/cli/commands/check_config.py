@@ -7,6 +7,7 @@ import os
 from pathlib import Path
 
 from p2p_core.config import load_config
+from p2p_core.robotics.run_workcell import load_run_workcell, needs_workcell
 from p2p_flows.cli.common import config_sources_of
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import check_plugin_choices
@@ -25,6 +26,8 @@ def run(args: argparse.Namespace) -> int:
     config = load_config(args.file, environ=os.environ, overrides=args.overrides)
     stages = check_plugin_choices(config, config.stage_choices(),
                                   sources=config_sources_of(args, args.file))
+    if needs_workcell(config):
+        load_run_workcell(config)  # the run's cell file too (docs/workcell.md)
     emit(
         {"valid": True, "file": str(args.file), "stages": stages,
          "fingerprint": config.fingerprint()},
