@@ -11,7 +11,7 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 from uuid import UUID
 
 from prefect import flow, task
@@ -138,8 +138,9 @@ def run_batch(job: BatchJob, base_dir: Path, out: Path, layers: CommandLayers | 
         clear_attempts(out / item_id)
     ended = _Ended(report, BatchTally(total=len(todo), concurrency=job.concurrency))
     if todo and FlowRunContext.get() is not None:  # the UI's bar; none outside a flow run
-        ended.artifact = create_progress_artifact(
-            progress=0.0, key="p2p-batch-progress", description=ended.tally.line())
+        # async_dispatch types it UUID | Coroutine; called from sync code it is the UUID
+        ended.artifact = cast(UUID, create_progress_artifact(
+            progress=0.0, key="p2p-batch-progress", description=ended.tally.line()))
 
     def run_one(item: BatchItem, item_id: str) -> None:
         ended(_run_item(job, base_dir, layers, item, item_id, out))

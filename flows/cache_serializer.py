@@ -79,7 +79,7 @@ def decode(node: Any, where: str = "result") -> Any:
     raise CacheEntryError(f"{where}: type {tag[:40]!r} is not one the stage cache stores")
 
 
-class ArtifactJSONSerializer(Serializer):  # type: ignore[type-arg]
+class ArtifactJSONSerializer(Serializer):
     """Prefect result serializer of p2p's stage results (see the module's text)."""
 
     type: str = Field(default=SERIALIZER_TYPE, frozen=True)

@@ -18,7 +18,7 @@ def make_task_runner(settings: TaskRunnerSettings) -> Any:
 
         return ProcessPoolTaskRunner(max_workers=settings.max_workers)
     try:
-        from prefect_dask import DaskTaskRunner
+        from prefect_dask.task_runners import DaskTaskRunner
     except ImportError:
         raise ConfigError(
             "run.task_runner.kind=dask needs prefect-dask: pip install -e '.[dask]'"

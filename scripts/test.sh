@@ -14,9 +14,7 @@ fi
 export OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 HF_HUB_OFFLINE=1 TRANSFORMERS_OFFLINE=1
 export PREFECT_HOME="${PREFECT_HOME:-$(mktemp -d)}" PREFECT_SERVER_ANALYTICS_ENABLED=false
 export PREFECT_SERVER_EPHEMERAL_STARTUP_TIMEOUT_SECONDS=90
-echo "== ruff"; .venv/bin/ruff check .
-echo "== mypy p2p_core"; .venv/bin/mypy p2p_core
-echo "== import-linter"; .venv/bin/lint-imports
+bash scripts/lint.sh  # ruff, mypy (strict: core, plugins, flows), import-linter
 # Two workers (the machines have two cores), each test file on one worker, so module
 # fixtures and per-process caches stay shared within a file (here: 13.3 min against 17.7 in
 # one process; work stealing per test took 14.1). Pass -n 0 to run in one process.

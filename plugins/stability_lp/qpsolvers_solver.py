@@ -111,9 +111,10 @@ def solve_with_qpsolvers(lp: LinearProgram, backend: str,
     """The LP as a qpsolvers ``Problem`` with ``P = 0``, solved by ``backend``."""
     import qpsolvers
 
+    settings: dict[str, Any] = dict(options)  # each backend types its own keywords
     start = time.perf_counter()
     try:
-        solution = qpsolvers.solve_problem(_problem(lp), solver=backend, **options)
+        solution = qpsolvers.solve_problem(_problem(lp), solver=backend, **settings)
     except (qpsolvers.QPError, ValueError, RuntimeError, TypeError) as exc:
         return LPSolution(x=None, status="failed", message=f"{backend}: {exc}",
                           solve_time_s=time.perf_counter() - start)
