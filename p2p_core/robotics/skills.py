@@ -18,13 +18,13 @@ import numpy as np
 
 from p2p_core.robotics.cell import SkillGeometry
 from p2p_core.robotics.placement import Hold
+from p2p_core.robotics.skill_sets import PERCEPTION_SKILLS as PERCEPTION_SKILLS  # kept here too
 from p2p_core.robotics.spatial import Array, pose, rot_y
 
 ManipulationSkill = Literal[
     "pick", "place_down", "place_up", "support_top", "support_bottom",
     "handover_give", "handover_receive",
 ]
-PERCEPTION_SKILLS = ("detect_pick", "detect_place", "detect_anomaly", "detect_error")
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ import numpy as np
 from p2p_core.artifacts.execution import Detection, Expected, Problem
 from p2p_core.artifacts.motion import MotionPlan, SceneEvent
 from p2p_core.motion.scene import matrix_to_pose, pose_to_matrix
+from p2p_core.robotics.skill_sets import PERCEPTION_SKILLS
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.robot_pybullet.twin import TwinScene
 
@@ -51,7 +52,6 @@ def _cube_rotations() -> list[Array]:
 _RELABEL = _cube_rotations()
 _RELABEL_STACK = np.stack(_RELABEL)
 _RELABEL_ABS = np.abs(_RELABEL_STACK)
-PERCEPTION_SKILLS = ("detect_pick", "detect_place", "detect_anomaly", "detect_error")
 
 
 @dataclass(frozen=True)
