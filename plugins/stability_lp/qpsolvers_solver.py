@@ -11,7 +11,6 @@ importing it imports every backend it finds.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -89,21 +88,23 @@ class QpsolversStability(LpStability):
 
     def __init__(self, params: LpParams | None = None):
         super().__init__(params)
-        self._solve = self._solver_call()
+        self._piqp = self._direct_piqp()
 
     @property
     def solver_label(self) -> str:
         return f"{self.name}:{self.params.solver}"
 
     def solve(self, lp: LinearProgram) -> LPSolution:
-        return self._solve(lp)
+        if self._piqp is not None:
+            return self._piqp.solve(lp)
+        return solve_with_qpsolvers(lp, self.params.solver, self.params.options)
 
-    def _solver_call(self) -> Callable[[LinearProgram], LPSolution]:
-        if self.params.uses_direct_piqp:
-            shared = self.params.model_dump(include=set(LpParams.model_fields))
-            return PiqpStability(PiqpParams(**shared, **self.params.options)).solve
-        backend, options = self.params.solver, dict(self.params.options)
-        return lambda lp: solve_with_qpsolvers(lp, backend, options)
+    def _direct_piqp(self) -> PiqpStability | None:
+        """The piqp plugin with this plugin's shared params and ``options`` as its own."""
+        if not self.params.uses_direct_piqp:
+            return None
+        shared = self.params.model_dump(include=set(LpParams.model_fields))
+        return PiqpStability(PiqpParams(**shared, **self.params.options))
 
 
 def solve_with_qpsolvers(lp: LinearProgram, backend: str,

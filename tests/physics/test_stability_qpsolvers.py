@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pickle
+
 import pytest
 import qpsolvers
 from helpers_stability import PIQP, structure
@@ -58,6 +60,13 @@ def test_the_report_names_the_backend_chosen_in_the_config():
     checker = registry.create("stability", "lp", {"solver": "highs",
                                                   "options": {"time_limit": 30.0}})
     assert checker.check(structure("nelegolizer_school")).solver == "lp:highs"
+
+
+@pytest.mark.parametrize("solver", ["piqp", "highs"])
+def test_a_checker_crosses_to_a_worker_process(solver):
+    checker = lp(solver=solver)  # the run's checker goes to the head processes by pickle
+    design = structure("stablelego_stair_20")
+    assert pickle.loads(pickle.dumps(checker)).check(design).scores == checker.check(design).scores
 
 
 def test_a_backend_that_finds_nothing_is_a_failed_solve_never_stable():
