@@ -7,6 +7,7 @@ import numpy as np
 
 from p2p_core.artifacts.motion import SegmentKind
 from p2p_core.artifacts.taskplan import SkillCall
+from p2p_core.contract_types import HOME_GOAL
 from p2p_core.robotics.skill_sets import FROM_ABOVE_SKILLS
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.contact_moves import ContactMoves
@@ -40,8 +41,9 @@ class Clearance:
                 continue
             if not context.clear_but_for_arms(arm, stack):
                 continue  # something else is in the way: the skill's own checks say what
-            self.transit.move(previous, home, "home", frozenset(), message="makes way for "
-                              f"skill {call.id} of arm {context.plan.arms[arm]}")
+            # named HOME_GOAL: a scheduler may let the arm go past such a visit
+            self.transit.move(previous, home, HOME_GOAL, frozenset(), message="makes way "
+                              f"for skill {call.id} of arm {context.plan.arms[arm]}")
 
     def clear_entry(self, call: SkillCall, qs: list[Array], names: list[str],
                     contacts: Contacts) -> tuple[list[Array], list[str]]:

@@ -28,7 +28,7 @@ from p2p_core.motion.geometry import (
     supply_key,
 )
 from p2p_core.motion.scene import Box, SceneTracker
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.failures import PlanFailure
@@ -65,7 +65,7 @@ class Trail:
 class PlanContext:
     """One task plan in one world, and the state of the cell as its calls are planned."""
 
-    def __init__(self, world: CollisionWorld, plan: TaskPlan, design: BrickDesign,
+    def __init__(self, world: PlannerWorld, plan: TaskPlan, design: BrickDesign,
                  cell: Workcell, settings: Settings, began: float):
         self.world, self.plan, self.design, self.cell = world, plan, design, cell
         self.settings = settings  # a probe's walk swaps in the probe's (see :mod:`.replay`)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.spatial import Array
 
 RECENT_PATHS = 4  # per arm: older paths are rarely the shape a new query needs
@@ -38,7 +38,7 @@ class PathLibrary:
         return [inner for path in reversed(recent) if len(path) > 2
                 for inner in (path[1:-1], path[-2:0:-1])]
 
-    def reuse(self, world: CollisionWorld, arm: int, start: Array, goal: Array
+    def reuse(self, world: PlannerWorld, arm: int, start: Array, goal: Array
               ) -> Array | None:
         """A free path from ``start`` to ``goal`` through an earlier path's interior, or
         None where no earlier path serves (the world's scene must be the query's)."""
@@ -53,7 +53,7 @@ class PathLibrary:
         return None
 
 
-def shortened(world: CollisionWorld, arm: int, points: list[Array]) -> Array:
+def shortened(world: PlannerWorld, arm: int, points: list[Array]) -> Array:
     """From each kept vertex, straight on to the farthest vertex a free edge reaches (the
     next one always does: the path is free)."""
     kept, at = [points[0]], 0

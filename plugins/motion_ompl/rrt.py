@@ -22,7 +22,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.spatial import Array
 
 RRTStatus = Literal["exact", "approximate", "timeout", "invalid_goal", "invalid_start"]
@@ -38,7 +38,7 @@ class RRTResult:
 
 
 class _EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
-    def __init__(self, si: Any, world: CollisionWorld, arm: int, dof: int):
+    def __init__(self, si: Any, world: PlannerWorld, arm: int, dof: int):
         super().__init__(si)
         self.world, self.arm, self.dof = world, arm, dof
 
@@ -48,7 +48,7 @@ class _EdgeValidator(ob.MotionValidator):  # type: ignore[misc]
         return self.world.valid_edge(self.arm, start, end)
 
 
-def plan_rrt(world: CollisionWorld, arm: int, start: Array, goal: Array, *, seed: int,
+def plan_rrt(world: PlannerWorld, arm: int, start: Array, goal: Array, *, seed: int,
              time_limit_s: float, range_rad: float, simplify: str = "rope") -> RRTResult:
     began = time.perf_counter()
     lower, upper, _ = world.joint_limits(arm)

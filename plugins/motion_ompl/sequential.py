@@ -34,7 +34,7 @@ from p2p_core.artifacts.motion import MotionPlan, MotionSegment, SkillFailure
 from p2p_core.artifacts.taskplan import SkillCall, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.motion.scene import box_to_artifact
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.skill_sets import FROM_ABOVE_SKILLS, PERCEPTION_SKILLS, SUPPORT_SKILLS
 from p2p_core.robotics.spatial import Array
@@ -69,7 +69,7 @@ class PartPlan:
 
 
 class SequentialPlanner:
-    def __init__(self, world: CollisionWorld, plan: TaskPlan, design: BrickDesign,
+    def __init__(self, world: PlannerWorld, plan: TaskPlan, design: BrickDesign,
                  cell: Workcell, settings: Settings, seed: int, planner_name: str,
                  moved_cache: MutableMapping[MoveKey, Array | None] | None = None,
                  began: float | None = None):

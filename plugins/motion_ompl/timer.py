@@ -12,7 +12,7 @@ import itertools
 import numpy as np
 
 from p2p_core.motion.timing import displacement_bound, samples_needed
-from p2p_core.protocols import CollisionWorld
+from p2p_core.protocols import PlannerWorld
 from p2p_core.robotics.spatial import Array
 from p2p_plugins.motion_ompl.context import PlanContext
 from p2p_plugins.motion_ompl.timing import (
@@ -24,7 +24,7 @@ from p2p_plugins.motion_ompl.timing import (
 )
 
 
-def arm_limits(world: CollisionWorld, arm: int, scale: float,
+def arm_limits(world: PlannerWorld, arm: int, scale: float,
                acceleration_per_velocity: float) -> Limits:
     _, _, velocity = world.joint_limits(arm)
     scaled = velocity * scale

@@ -139,7 +139,8 @@ class ArmBodies:
 def _half(spec: BodySpec) -> Array:
     """Half extents of a box around the body, in the body's own frame."""
     if spec.kind == "box":
-        return np.asarray(spec.size) / 2.0
+        half: Array = np.asarray(spec.size) / 2.0
+        return half
     if spec.kind == "cylinder":
         return np.array([spec.size[0], spec.size[0], spec.size[1] / 2.0])
     return np.full(3, spec.size[0])
