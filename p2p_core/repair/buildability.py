@@ -9,7 +9,6 @@ are the same fields in each generator's params (:class:`BuildabilityParams`).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -23,6 +22,7 @@ from p2p_core.generation.spans import support_spans
 from p2p_core.generation.voxels import BoolGrid
 from p2p_core.protocols import GenerationConstraints, Sequencer
 from p2p_core.repair.search import RepairSettings, repair_design
+from p2p_core.search_clock import search_seconds
 
 
 class BuildabilityParams(BaseModel):
@@ -119,14 +119,15 @@ def order_or_repair(design: BrickDesign, params: BuildabilityParams,
                     constraints: GenerationConstraints, seed: int, deadline: float,
                     repairer: str, known: AssemblySequence | None = None) -> RepairReport | None:
     """The stable ``design``'s build order, re-tiling or propping what the checking
-    sequencer cannot place, with no new edit round after ``deadline`` (perf_counter
-    seconds); None when the generator is not to check (see :func:`checking_sequencer`).
+    sequencer cannot place, with no new edit round after ``deadline``
+    (:func:`p2p_core.search_clock.search_seconds`); None when the generator is not to check
+    (see :func:`checking_sequencer`).
     ``known``: the checking sequencer's answer for ``design`` itself, when already asked."""
     sequencer = checking_sequencer(params, constraints)
     if sequencer is None or not design.bricks:
         return None
     settings = RepairSettings(rounds=params.buildability_rounds,
-                              time_budget_s=max(deadline - time.perf_counter(), 0.0),
+                              time_budget_s=max(deadline - search_seconds(), 0.0),
                               max_share_changed=params.buildability_max_share)
 
     def order_of(candidate: BrickDesign) -> AssemblySequence:
@@ -150,7 +151,7 @@ def first_buildable_layout(
     ``grids[k]`` (the last one once they are used up), up to ``layouts`` or ``len(grids)``
     layouts; a layout with other voxels still to come leaves them their share of the time.
     Each new layout's meta says which one it is and why the one before failed."""
-    started = time.perf_counter()
+    started = search_seconds()
     seeds = [build_seed, *build_seed.spawn(max(layouts, len(grids)) - 1)]
     for tried, layout_seed in enumerate(seeds, start=1):
         which = min(tried, len(grids)) - 1
@@ -159,7 +160,7 @@ def first_buildable_layout(
         result = build(grids[which], layout_seed, meta)
         repair = (order_or_repair(result.design, params, constraints, seed, own_deadline,
                                   repairer) if result.stable else None)
-        if repair is None or repair.buildable or time.perf_counter() > deadline:
+        if repair is None or repair.buildable or search_seconds() > deadline:
             break
         meta = {**meta, "buildability_layouts_tried": tried + 1,
                 "last_layout_failure": f"layout {tried}: {repair.reason}"[:300]}

@@ -27,6 +27,7 @@ from p2p_core.bricks import Brick, BrickDesign, Inventory
 from p2p_core.generation.repair import region_around, retile_region
 from p2p_core.repair.changes import change_between
 from p2p_core.repair.props import props_for
+from p2p_core.search_clock import search_seconds
 
 FindOrder = Callable[[BrickDesign], AssemblySequence]
 
@@ -79,7 +80,7 @@ class _Repair:
         self.tried = 0  # edits made and judged, kept or not
         self.first: AssemblySequence | None = None  # the original design's own answer
         self.calls = 0
-        self.deadline = time.perf_counter() + settings.time_budget_s
+        self.deadline = search_seconds() + settings.time_budget_s
 
     def order(self, bricks: list[Brick]) -> AssemblySequence:
         self.calls += 1
@@ -90,7 +91,7 @@ class _Repair:
         sequence = self.first = self.order(bricks)
         rounds = 0
         while not sequence.found and rounds < self.settings.rounds:
-            if time.perf_counter() > self.deadline:
+            if search_seconds() > self.deadline:
                 break
             targets = targets_of(sequence)
             if not targets:

@@ -27,6 +27,7 @@ from p2p_core.repair.buildability import (
     with_build_order,
 )
 from p2p_core.repair.search import targets_of
+from p2p_core.search_clock import search_seconds
 from p2p_core.validation import design_problems
 from p2p_plugins.gen_brickgpt.decoding import BrickDecoder, DecodingSettings, PassEnd
 from p2p_plugins.gen_brickgpt.grammar import BrickGrammar
@@ -88,6 +89,7 @@ class BrickGPTGenerator:
         if not prompt.strip():
             raise InputError("the prompt is empty")
         started = time.perf_counter()
+        deadline = search_seconds() + self.params.buildability_budget_s
         loaded, vocabulary = self._model()
         inventory, world = constraints.inventory, constraints.world
         decoder = self._decoder(loaded, vocabulary, prompt, seed, inventory, world)
@@ -100,14 +102,12 @@ class BrickGPTGenerator:
         self._until_stable(head)
         sequencer = checking_sequencer(self.params, constraints)
         if sequencer is not None:
-            self._resample_unbuildable(head, sequencer, constraints, seed,
-                                       started + self.params.buildability_budget_s)
+            self._resample_unbuildable(head, sequencer, constraints, seed, deadline)
         candidate = self._candidate(prompt, seed, loaded, head, world,
                                     time.perf_counter() - started)
         if sequencer is None or not head.report.stable or not decoder.placed:
             return candidate
-        repair = order_or_repair(candidate.design, self.params, constraints, seed,
-                                 started + self.params.buildability_budget_s,
+        repair = order_or_repair(candidate.design, self.params, constraints, seed, deadline,
                                  f"{self.name}-buildability", known=head.order)
         assert repair is not None  # a sequencer is configured and the design has bricks
         candidate = with_build_order(candidate, repair, resampled=len(head.resampled))
@@ -157,7 +157,7 @@ class BrickGPTGenerator:
         p = self.params
         if order.found or not order.unplaceable or len(done) >= p.buildability_resamples:
             return None
-        if time.perf_counter() > deadline:
+        if search_seconds() > deadline:
             return None
         targets = targets_of(order)  # bricks the trouble is at (a time-out names none)
         if not targets:

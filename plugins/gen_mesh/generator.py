@@ -32,6 +32,7 @@ from p2p_core.repair.buildability import (
     with_build_order,
     with_legs_noted,
 )
+from p2p_core.search_clock import search_seconds
 from p2p_core.validation import design_problems
 from p2p_plugins.gen_mesh.voxelize import fine_iou, voxelize
 
@@ -82,7 +83,8 @@ class MeshGenerator:
 
         result, repair, which = first_buildable_layout(
             build, [grid for grid, _ in variants], np.random.SeedSequence(seed),
-            p.buildability_layouts, p, constraints, seed, started + p.buildability_budget_s,
+            p.buildability_layouts, p, constraints, seed,
+            search_seconds() + p.buildability_budget_s,
             f"{self.name}-buildability", {"mesh": str(path), "fill": p.fill, "seed": seed})
         legs = variants[which][1]
         design = repair.design if repair is not None and repair.buildable else result.design

@@ -28,6 +28,7 @@ from p2p_core.repair.buildability import (
     with_build_order,
     with_legs_noted,
 )
+from p2p_core.search_clock import search_seconds
 from p2p_core.validation import design_problems
 
 
@@ -61,7 +62,7 @@ class ProceduralGenerator:
             lambda grid, layout_seed, layout_meta: self._build(grid, constraints, layout_seed,
                                                                spec, layout_meta),
             [grid for grid, _ in variants], build_seed, self.params.buildability_layouts,
-            self.params, constraints, seed, started + self.params.buildability_budget_s,
+            self.params, constraints, seed, search_seconds() + self.params.buildability_budget_s,
             f"{self.name}-buildability", meta)
         legs = variants[which][1]
         design = repair.design if repair is not None and repair.buildable else result.design

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from seq_fakes import FakeLeverStability, SingleCheckOnly
@@ -99,6 +101,25 @@ def test_the_time_budget_stops_the_search_with_a_typed_answer() -> None:
                                settings=SearchSettings(time_budget_s=1e-9))
     assert not sequence.found and sequence.timed_out
     assert "time budget" in sequence.reason
+
+
+class WaitingStability(FakeLeverStability):
+    """Each batch waits before it answers, as a search does on a busy machine."""
+
+    def check_many(self, design, variants):  # type: ignore[no-untyped-def]
+        time.sleep(0.05)
+        return super().check_many(design, variants)
+
+
+def test_waiting_for_a_busy_machine_does_not_spend_the_time_budget() -> None:
+    # The stair needs several force-model batches; with 0.05 s of waiting in each, more wall
+    # time passes than the budget, but the search's own CPU time stays far below it.
+    quiet = sequence_design(STAIR, FakeLeverStability(), seed=0,
+                            settings=SearchSettings(time_budget_s=0.1))
+    busy_checker = WaitingStability()
+    busy = sequence_design(STAIR, busy_checker, seed=0, settings=SearchSettings(time_budget_s=0.1))
+    assert busy_checker.calls >= 3 and busy.time_s > 0.1
+    assert busy.found and same_plan(busy, quiet)
 
 
 def test_fixed_bricks_stay_and_are_never_placed() -> None:
