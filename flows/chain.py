@@ -15,6 +15,7 @@ from p2p_core.artifact import Artifact
 from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.runs import RunFolder
+from p2p_core.stage_table import CHAIN, StageSpec, spec
 from p2p_flows import tasks
 from p2p_flows.progress import Attempt, ended, started
 from p2p_flows.stages import Stages
@@ -49,17 +50,10 @@ class ChainResult:
         return self.failed_stage is None and "motion" in self.artifacts
 
 
-def _verdict(stage: str, artifact: Any) -> str | None:
-    """The reason this stage's result stops the chain, or None when it passed."""
-    if stage == "stability" and not artifact.stable:
-        return f"unstable (failing bricks {list(artifact.failing)[:10]}, {artifact.status})"
-    if stage == "sequence" and not artifact.found:
-        return f"no assembly sequence: {artifact.reason}"
-    if stage == "allocation" and not artifact.feasible:
-        return f"task allocation infeasible: {artifact.reason}"
-    if stage == "motion" and not artifact.found:
-        return f"no motion plan: {artifact.failure}"
-    return None
+def _verdict(stage: StageSpec, artifact: Any) -> str | None:
+    """The reason this stage's result stops the chain, or None when it passed (the stage
+    table says which stages' "no" ends the chain and how to read it)."""
+    return stage.reason(artifact) if stage.ends_chain else None
 
 
 def _move(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -> Any:
@@ -74,7 +68,8 @@ def _move(stages: Stages, result: ChainResult, folder: RunFolder, prefix: str) -
         plan_motion=lambda plan: tasks.named(tasks.plan_motion, prefix)(stages, design, plan))
     if moved.plan is not result.artifacts["allocation"]:
         result.artifacts["allocation"] = moved.plan
-        folder.artifact(f"{prefix}allocation", moved.plan, f"{prefix}allocation.json")
+        allocation = spec("allocator")
+        folder.artifact(f"{prefix}{allocation.role}", moved.plan, f"{prefix}{allocation.file}")
     return moved.motion
 
 
@@ -119,29 +114,27 @@ def run_chain(stages: Stages, design: BrickDesign, folder: RunFolder, prefix: st
     verify, sequence, allocate, schedule, simulate = (
         tasks.named(t, prefix) for t in (tasks.verify, tasks.sequence, tasks.allocate,
                                          tasks.schedule, tasks.simulate))
-    steps = (
-        ("stability", "stability", lambda: verify(stages, result.design)),
-        ("sequence", "sequencer", lambda: sequence(stages, result.design, given)),
-        ("allocation", "allocator",
-         lambda: allocate(stages, result.design, result.artifacts["sequence"])),
-        ("motion", "motion_planner", lambda: _move(stages, result, folder, prefix)),
-        ("tpg", "scheduler",
-         lambda: schedule(stages, result.artifacts["allocation"],
-                          result.artifacts["motion"])),
-        ("simulation", "robot",
-         lambda: simulate(stages, result.design, result.artifacts["motion"],
-                          result.artifacts["tpg"])),
-    )
-    for stage, plugin_stage, call in steps:
-        if not stages.enabled(plugin_stage):
+    calls = {
+        "stability": lambda: verify(stages, result.design),
+        "sequencer": lambda: sequence(stages, result.design, given),
+        "allocator": lambda: allocate(stages, result.design, result.artifacts["sequence"]),
+        "motion_planner": lambda: _move(stages, result, folder, prefix),
+        "scheduler": lambda: schedule(stages, result.artifacts["allocation"],
+                                      result.artifacts["motion"]),
+        "robot": lambda: simulate(stages, result.design, result.artifacts["motion"],
+                                  result.artifacts["tpg"]),
+    }
+    for row in CHAIN:
+        if not stages.enabled(row.name):
             break
+        stage = row.step
         started(stage, attempt)
         start = time.perf_counter()
-        artifact = call()
+        artifact = calls[row.name]()
         result.times_s[stage] = time.perf_counter() - start
         result.artifacts[stage] = artifact
-        folder.artifact(f"{prefix}{stage}", artifact, f"{prefix}{stage}.json")
-        reason = _verdict(stage, artifact)
+        folder.artifact(f"{prefix}{row.role}", artifact, f"{prefix}{row.file}")
+        reason = _verdict(row, artifact)
         ended(stage, reason or "ok", result.times_s[stage], failed=reason is not None,
               attempt=attempt)
         if reason is not None and stage == "sequence" and repair:

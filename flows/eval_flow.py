@@ -35,6 +35,7 @@ from p2p_core.learning.evaluation import (
     to_markdown,
 )
 from p2p_core.runs import RunFolder, slugify
+from p2p_core.stage_table import CHAIN
 from p2p_core.validation import design_problems
 from p2p_flows import tasks
 from p2p_flows.chain import ChainResult, run_chain
@@ -42,8 +43,7 @@ from p2p_flows.eval_plot import plot_png
 from p2p_flows.stages import STAGE_ORDER, Stages
 
 # The chain's artifact of each stage that can make a design robot-buildable.
-STAGE_ARTIFACT = {"sequencer": "sequence", "allocator": "allocation", "motion_planner": "motion",
-                  "scheduler": "tpg", "robot": "simulation"}
+STAGE_ARTIFACT = {stage.name: stage.step for stage in CHAIN[1:]}
 
 
 def row_config(config: EvalConfig, entry: EvalGenerator) -> tuple[P2PConfig, dict[str, str]]:

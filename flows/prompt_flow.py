@@ -22,11 +22,14 @@ from p2p_core.chain_order import verified_first
 from p2p_core.config import P2PConfig
 from p2p_core.generation.prompt import validate_prompt
 from p2p_core.runs import RunFolder, new_run_dir
+from p2p_core.stage_table import spec
 from p2p_flows import tasks
 from p2p_flows.chain import ChainResult, run_chain
 from p2p_flows.progress import Attempt, ended, heads_done, started
 from p2p_flows.stages import Stages
 from p2p_flows.thumbnails import thumbnail_data_uri
+
+RANKING = spec("ranker")  # the ranking's role and file in the run folder
 
 
 def _gather_heads(futures: list[PrefectFuture[Candidate]]) -> tuple[list[Candidate], list[str]]:
@@ -119,7 +122,7 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
         ranked_at = time.perf_counter()
         ranking = tasks.rank(stages, prompt, candidates).with_renders(renders)
         times["rank"] = time.perf_counter() - ranked_at
-        folder.artifact("ranking", ranking, "ranking.json")
+        folder.artifact(RANKING.role, ranking, RANKING.file or "")
         # the pictures inline: the Prefect UI cannot reach the run folder's files
         create_markdown_artifact(key="p2p-ranking",
                                  markdown=ranking.to_markdown(image_urls=thumbnails))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import inspect
 import os
 import threading
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from typing import Any
 
@@ -28,18 +28,18 @@ from p2p_core.artifacts import (
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import ConfigSources, P2PConfig
-from p2p_core.errors import ConfigError, PluginNotFoundError
+from p2p_core.errors import PluginNotFoundError
 from p2p_core.generation.constraints import Constraints
+from p2p_core.resolution import overridden, required, resolve, with_params
 from p2p_core.robotics.allocation.avoid import Replanned, move_or_reallocate
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.run_workcell import load_run_workcell, needs_workcell, with_workcell
+from p2p_core.stage_table import CONFIGURED, spec
 from p2p_flows.head_budget import HeadCheckBudget, noted_unchecked
 from p2p_flows.head_workers import HeadWorkers
 
-STAGE_ORDER = (
-    "generator", "ranker", "stability", "sequencer", "repairer", "allocator",
-    "motion_planner", "scheduler", "robot",
-)
+# every stage a run configures, in the order a run meets them (the stage table's)
+STAGE_ORDER = CONFIGURED
 
 
 def check_plugin_choices(config: P2PConfig, stages: Iterable[str], *, names_only: bool = False,
@@ -68,20 +68,21 @@ def check_plugin_choices(config: P2PConfig, stages: Iterable[str], *, names_only
 class Stages:
     """The configured plugins of one run, created on first use and shared by its tasks."""
 
-    def __init__(self, config: P2PConfig):
+    def __init__(self, config: P2PConfig, needed_by: str = "this run"):
         self.config = config
+        self.needed_by = needed_by  # who needs a stage the config sets to null
         self._plugins: dict[str, Any] = {}
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()  # a plugin is built with the plugins it uses
         self._workcell: Workcell | None = None
         self._head_workers: HeadWorkers | None = None
         self._check_budget: HeadCheckBudget | None = None
 
     def __getstate__(self) -> dict[str, Any]:
         # Sent to process or Dask workers: plugins are rebuilt there from the config.
-        return {"config": self.config}
+        return {"config": self.config, "needed_by": self.needed_by}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(state["config"])  # type: ignore[misc]
+        self.__init__(state["config"], state.get("needed_by", "this run"))  # type: ignore[misc]
 
     def check_choices(self, *, names_only: bool = False,
                       sources: ConfigSources | None = None) -> None:
@@ -96,15 +97,36 @@ class Stages:
     def enabled(self, stage: str) -> bool:
         return getattr(self.config, stage) is not None
 
-    def plugin(self, stage: str) -> Any:
+    @classmethod
+    def for_command(cls, config: P2PConfig, overrides: Mapping[str, tuple[str, str | None]],
+                    warn: Callable[[str], None],
+                    params: Mapping[str, Mapping[str, Any]] | None = None) -> Stages:
+        """The stages of a CLI command: each of its options that names a plugin (stage ->
+        (flag, name or None)) resolved against the config, then its options that set a
+        stage's params (stage -> params); ``warn`` gets a line for each override that could
+        not keep the config's params (:func:`resolve`)."""
+        resolved, notes = overridden(config, overrides)
+        for note in notes:
+            warn(note)
+        for stage, extra in (params or {}).items():
+            resolved = with_params(resolved, stage, extra)
+        return cls(resolved, needed_by="this command")
+
+    def plugin(self, stage: str, *, flag: str | None = None,
+               needed_by: str | None = None) -> Any:
+        """The stage's plugin, built once with the run's own plugins of the stages it uses
+        (the stage table's ``uses``: the ranker gets the run's stability checker). A null
+        stage is a one-line :class:`ConfigError` (``flag``: the option that names one)."""
         with self._lock:
             if stage not in self._plugins:
-                choice = getattr(self.config, stage)
-                if choice is None:
-                    raise ConfigError(f"config: stage {stage!r} is not configured (null)")
+                choice = required(resolve(self.config, stage), flag,
+                                  needed_by or self.needed_by)
+                uses = {use: (lambda use=use: self.plugin(use))  # built only if taken
+                        for use in spec(stage).uses if self.enabled(use)}
                 self._plugins[stage] = registry.create(
                     stage, choice.name, choice.params,
                     allow=self.config.plugins.allow, deny=self.config.plugins.deny,
+                    inject=uses,
                 )
             return self._plugins[stage]
 

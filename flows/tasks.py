@@ -31,6 +31,7 @@ from p2p_core.artifacts import (
 )
 from p2p_core.artifacts.taskplan import AvoidedChoice
 from p2p_core.bricks import BrickDesign
+from p2p_core.stage_table import STAGES
 from p2p_flows.cache_index import VettedCacheIndex
 from p2p_flows.cache_serializer import ArtifactJSONSerializer
 from p2p_flows.stages import Stages
@@ -45,14 +46,9 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-TASK_STAGES = {
-    "generate": ("generator", "stability", "sequencer"), "render": ("renderer",),
-    "rank": ("ranker",),
-    "verify": ("stability",), "sequence": ("sequencer", "stability"),
-    "repair": ("repairer", "sequencer", "stability"),
-    "allocate": ("allocator",), "plan-motion": ("motion_planner", "robot"),
-    "schedule": ("scheduler", "robot"), "simulate": ("robot",),
-}
+# task -> the stages whose plugins' code it runs: its own and those it uses (stage table)
+TASK_STAGES = {spec.task: (spec.name, *spec.uses)
+               for spec in STAGES if spec.task is not None and spec.configured}
 
 
 def _stage_code(stages: Stages, task_name: str) -> list[str]:

@@ -99,6 +99,11 @@ class P2PConfig(_Strict):
     The defaults are the offline built-in plugins; ``configs/default.yaml`` spells them out.
     """
 
+    # The stage defaults below are the only ones (every command and flow resolves a stage
+    # through p2p_core.resolution.resolve); a command that cannot skip a null stage says so
+    # in one line (p2p_core.resolution.required). One field per configured stage of the
+    # stage table (p2p_core/stage_table.py).
+
     run: RunSettings = RunSettings()
     inventory: Inventory = Inventory()
     plugins: PluginFilter = PluginFilter()
@@ -132,9 +137,11 @@ class P2PConfig(_Strict):
         return choice
 
     def stage_choices(self) -> dict[str, PluginChoice]:
-        stages = ("generator", "ranker", "stability", "sequencer", "repairer", "allocator",
-                  "motion_planner", "scheduler", "robot", "renderer")
-        return {s: c for s in stages if (c := getattr(self, s)) is not None}
+        """Every stage this config runs (not null) -> its choice, in the stage table's order
+        (:data:`p2p_core.stage_table.CONFIGURED`: one field above per stage there)."""
+        from p2p_core.stage_table import CONFIGURED  # the table imports the artifacts
+
+        return {s: c for s in CONFIGURED if (c := getattr(self, s)) is not None}
 
     def fingerprint(self) -> str:
         """A stable hash of the effective config, for cache keys and run records."""

@@ -14,7 +14,8 @@ another API version is skipped with a warning instead of failing later.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable, Mapping
+import inspect
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
 from typing import Any
@@ -23,23 +24,12 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from p2p_core.errors import ConfigError, PluginNotFoundError
 from p2p_core.pydantic_errors import describe
+from p2p_core.stage_table import STAGES
 
 API_VERSION = 1
 
-GROUPS: dict[str, str] = {
-    "generator": "p2p.generators",
-    "ranker": "p2p.rankers",
-    "stability": "p2p.stability",
-    "repairer": "p2p.repairers",
-    "sequencer": "p2p.sequencers",
-    "allocator": "p2p.allocators",
-    "motion_planner": "p2p.motion_planners",
-    "scheduler": "p2p.schedulers",
-    "robot": "p2p.robots",
-    "renderer": "p2p.renderers",
-    "recovery": "p2p.recovery",
-    "trainer": "p2p.trainers",
-}
+# stage -> entry-point group, from the stage table (p2p_core/stage_table.py)
+GROUPS: dict[str, str] = {spec.name: spec.group for spec in STAGES}
 
 
 class NoParams(BaseModel):
@@ -177,6 +167,17 @@ def validate_params(
                                    origins=origins)) from None
 
 
+def accepted(cls: type[Any], offered: Mapping[str, Any]) -> dict[str, Any]:
+    """The keyword arguments of ``offered`` that ``cls``'s constructor takes by name."""
+    try:
+        parameters = inspect.signature(cls).parameters
+    except (TypeError, ValueError):  # a constructor Python cannot describe takes none
+        return {}
+    named = {p.name for p in parameters.values()
+             if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)}
+    return {key: value for key, value in offered.items() if key in named}
+
+
 def create(
     stage_or_group: str,
     name: str,
@@ -184,8 +185,12 @@ def create(
     *,
     allow: Iterable[str] | None = None,
     deny: Iterable[str] = (),
+    inject: Mapping[str, Callable[[], Any]] | None = None,
 ) -> Any:
-    """Load, validate params, and instantiate a plugin."""
+    """Load, validate params, and instantiate a plugin. ``inject``: other stages' plugins
+    (stage -> a call that builds it), each built and handed to a constructor that takes
+    that stage's name as a keyword (``PhysicalRanker(params, stability=checker)``)."""
     cls = load_class(stage_or_group, name, allow=allow, deny=deny)
     validated = validate_params(cls, params or {}, where=stage_or_group)
-    return cls(validated)
+    given = {key: build() for key, build in accepted(cls, inject or {}).items()}
+    return cls(validated, **given)

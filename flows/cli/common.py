@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
-from typing import Any
 
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import ConfigSources, P2PConfig, PluginChoice, config_sources, load_config
+from p2p_core.config import ConfigSources, P2PConfig, config_sources, load_config
 from p2p_core.formats import LoadedDesign, load_design
 
 
@@ -51,12 +50,8 @@ def design_of(args: argparse.Namespace) -> BrickDesign:
     return read_design(args).design
 
 
-def with_stage_defaults(config: P2PConfig, defaults: dict[str, str],
-                        seed: int | None) -> P2PConfig:
-    """``config`` with each stage it leaves null filled from ``defaults`` (stage -> plugin
-    name), for a command that asks for those stages explicitly; and ``--seed`` applied."""
-    update: dict[str, Any] = {stage: PluginChoice(name=name)
-                              for stage, name in defaults.items() if getattr(config, stage) is None}
-    if seed is not None:
-        update["run"] = config.run.model_copy(update={"seed": seed})
-    return config.model_copy(update=update)
+def with_seed(config: P2PConfig, seed: int | None) -> P2PConfig:
+    """``config`` with a command's ``--seed`` applied (None: as it is)."""
+    if seed is None:
+        return config
+    return config.model_copy(update={"run": config.run.model_copy(update={"seed": seed})})

@@ -61,3 +61,8 @@ def emit(data: dict[str, Any], *, as_json: bool, human: str) -> None:
     view = memoryview(document)
     while view:
         view = view[os.write(fd, view):]
+
+
+def warn(line: str) -> None:
+    """One note for the user on stderr (stdout stays the --json document's)."""
+    print(f"p2p: note: {line}", file=sys.stderr)

@@ -25,10 +25,11 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Protocol, TextIO
 
+from p2p_core.stage_table import STAGES
 from p2p_flows.progress import LOGGER, StageEvent
 
-STAGE_ORDER = ("setup", "generate", "rank", "stability", "sequence", "repair", "allocation",
-               "motion", "tpg", "simulation")
+# setup, then each configured stage with an artifact, by its step name (the stage table's)
+STAGE_ORDER = ("setup", *(s.step for s in STAGES if s.configured and s.artifact is not None))
 CHAIN_STAGES = STAGE_ORDER[3:]
 # Rough seconds of each stage on the default config (2-core machine, "a small table",
 # benchmarks/bench_run.py): the estimate for a stage not yet timed in this run.

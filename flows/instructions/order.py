@@ -9,11 +9,10 @@ from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence
 from p2p_core.artifacts.sequence import AssemblyStep
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig, PluginChoice
+from p2p_core.config import P2PConfig
 from p2p_core.instructions import OrderSource, bottom_up_order
 from p2p_flows.stages import Stages
 
-DEFAULT_SEQUENCER = "disassembly"
 UNCHECKED = ("bricks are in bottom-up layer order, not checked for physics: hold overhangs "
              "and hanging bricks while you build")
 
@@ -26,16 +25,15 @@ class PlannedOrder:
     note: str
 
 
-def sequencing_config(config: P2PConfig) -> P2PConfig | None:
-    """The config with a sequencer: the configured one, else the built-in default when it is
-    installed (as ``p2p sequence`` does), else None."""
-    if config.sequencer is not None:
-        return config
-    names = {p.name for p in registry.installed(
-        "sequencer", allow=config.plugins.allow, deny=config.plugins.deny)}
-    if DEFAULT_SEQUENCER not in names:
-        return None
-    return config.model_copy(update={"sequencer": PluginChoice(name=DEFAULT_SEQUENCER)})
+def no_sequencer(config: P2PConfig) -> str | None:
+    """Why no sequencer can order the booklet (None: the configured one can): the config
+    sets it to null (skipped, as everywhere), or no sequencer plugin can load at all."""
+    if config.sequencer is None:
+        return "the config sets sequencer to null"
+    if not registry.installed("sequencer", allow=config.plugins.allow,
+                              deny=config.plugins.deny):
+        return "no sequencer plugin is installed"
+    return None
 
 
 def from_sequence(sequence: AssemblySequence, where: str) -> PlannedOrder:
@@ -66,10 +64,10 @@ def plan_order(
                                  f"({known.reason or 'no reason given'})")
     if not use_sequencer:
         return bottom_up(design, "no sequencer was asked for")
-    chosen = sequencing_config(config)
-    if chosen is None:
-        return bottom_up(design, "no sequencer plugin is installed")
-    sequence = Stages(chosen).sequence(design)
+    why = no_sequencer(config)
+    if why is not None:
+        return bottom_up(design, why)
+    sequence = Stages(config, needed_by="a booklet's order").sequence(design)
     if not sequence.found:
         return bottom_up(design, f"the {sequence.sequencer} sequencer found no order "
                                  f"({sequence.reason or 'no reason given'})")

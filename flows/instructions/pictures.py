@@ -6,10 +6,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from p2p_core import registry
 from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.instructions import InstructionBooklet
+from p2p_core.resolution import resolve
+from p2p_flows.stages import Stages
 
 PICTURE_RENDERER = "raster"
 COVER_SIZE = 720
@@ -23,14 +24,15 @@ class Pictures:
 
 
 def picture_renderer(config: P2PConfig) -> Any:
-    """The configured renderer when it draws PNG pictures, else the built-in raster one."""
-    choice = config.renderer
-    if choice is not None:
-        plugin = registry.create("renderer", choice.name, choice.params,
-                                 allow=config.plugins.allow, deny=config.plugins.deny)
+    """The configured renderer when it draws PNG pictures, else (null, or a viewer) the
+    built-in raster one: a booklet's pages need pictures."""
+    stages = Stages(config)
+    if stages.enabled("renderer"):
+        plugin = stages.plugin("renderer")
         if getattr(plugin, "media_type", "") == "image/png":
             return plugin
-    return registry.create("renderer", PICTURE_RENDERER)
+    raster = resolve(config, "renderer", PICTURE_RENDERER).choice
+    return Stages(config.model_copy(update={"renderer": raster})).plugin("renderer")
 
 
 def build_order(design: BrickDesign, booklet: InstructionBooklet) -> list[int]:

@@ -13,15 +13,13 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from p2p_core.stage_table import CHAIN as ROBOT_CHAIN
 from p2p_flows.web.records import WebRun
 
 StageState = Literal["done", "running", "pending", "skipped", "not reached"]
 
 # chain stage -> the config key of its plugin
-CHAIN: tuple[tuple[str, str], ...] = (
-    ("stability", "stability"), ("sequence", "sequencer"), ("allocation", "allocator"),
-    ("motion", "motion_planner"), ("tpg", "scheduler"), ("simulation", "robot"),
-)
+CHAIN: tuple[tuple[str, str], ...] = tuple((stage.step, stage.name) for stage in ROBOT_CHAIN)
 CANDIDATE_FILE = re.compile(r"^\d+\.candidate\.json$")
 
 

@@ -20,6 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from p2p_core import registry
 from p2p_core.artifacts import Candidate, Ranking, StabilityReport
 from p2p_core.artifacts.ranking import RankedCandidate
+from p2p_core.config import P2PConfig, PluginChoice
 from p2p_core.errors import PluginNotFoundError, StageError
 from p2p_core.protocols import StabilityChecker
 from p2p_plugins.rank_physical import terms as t
@@ -39,8 +40,12 @@ class Weights(BaseModel):
 class PhysicalParams(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    stability: str = Field(default="piqp", description="p2p.stability plugin for the margin")
-    stability_params: dict[str, Any] = Field(default_factory=dict)
+    stability: str | None = Field(
+        default=None, description="p2p.stability plugin for the margin; null: the run's own "
+        "stability checker (the config's stability stage, handed over when the run builds the "
+        "ranker)")
+    stability_params: dict[str, Any] = Field(
+        default_factory=dict, description="params of the `stability` plugin named here")
     weights: Weights = Weights()
     require_stable: bool = Field(default=True, description="rank unstable candidates last")
 
@@ -55,22 +60,30 @@ class PhysicalRanker:
         self, params: PhysicalParams | None = None, *, stability: StabilityChecker | None = None
     ):
         self.params = params or PhysicalParams()
-        self._stability = stability
+        # a checker named in the ranker's own params wins over the run's
+        self._stability = stability if self.params.stability is None else None
 
     @property
     def stability(self) -> StabilityChecker:
-        """The injected checker, else the configured plugin, built on first use."""
+        """The plugin named in params, else the run's checker, else (a ranker built on its
+        own) the configuration's default stability plugin, built on first use."""
         if self._stability is None:
+            choice = self._own_choice()
             try:
-                self._stability = registry.create(
-                    "stability", self.params.stability, self.params.stability_params
-                )
+                self._stability = registry.create("stability", choice.name, choice.params)
             except (ImportError, AttributeError) as exc:
                 raise PluginNotFoundError(
-                    f"ranker physical: stability plugin {self.params.stability!r} cannot be "
+                    f"ranker physical: stability plugin {choice.name!r} cannot be "
                     f"loaded ({exc})"
                 ) from None
         return self._stability
+
+    def _own_choice(self) -> PluginChoice:
+        if self.params.stability is not None:
+            return PluginChoice(name=self.params.stability, params=self.params.stability_params)
+        default = P2PConfig().stability
+        assert default is not None  # the built-in config always names one
+        return default
 
     def rank(self, prompt: str, candidates: Sequence[Candidate]) -> Ranking:
         start = time.perf_counter()

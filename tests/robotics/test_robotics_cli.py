@@ -69,6 +69,7 @@ def test_an_installed_sequencer_is_used(monkeypatch):
     from p2p_core.config import build_config
     from p2p_core.registry import PluginInfo
     from p2p_flows.cli.commands import allocate as command
+    from p2p_flows.stages import Stages
 
     design = load_design(structure_path("apexmr_tower")).design
     calls = {}
@@ -91,7 +92,7 @@ def test_an_installed_sequencer_is_used(monkeypatch):
     monkeypatch.setattr(command.registry, "create", create)
     args = argparse.Namespace(sequence=None)
     config = build_config({"run": {"seed": 4}, "sequencer": {"name": "fake"}})
-    sequence, source = command.obtain_sequence(design, args, config)
+    sequence, source = command.obtain_sequence(design, args, Stages(config))
     assert source == "sequencer fake" and sequence.sequencer == "fake"
     checker = config.stability.name if config.stability else "highs"
     assert calls["args"] == (f"checker {checker}", 4)

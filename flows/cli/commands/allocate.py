@@ -10,16 +10,12 @@ from typing import Any
 from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence, TaskPlan
 from p2p_core.bricks import BrickDesign
-from p2p_core.config import P2PConfig
 from p2p_core.robotics.allocation import file_order_sequence
 from p2p_flows.cli.arguments import seconds
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.out_paths import check_output_file
-from p2p_flows.cli.output import emit
-
-DEFAULT_ALLOCATOR = "milp"
-PREFERRED_SEQUENCER = "disassembly"
-PREFERRED_STABILITY = ("highs", "piqp")
+from p2p_flows.cli.output import emit, warn
+from p2p_flows.stages import Stages
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -31,7 +27,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="an AssemblySequence artifact file to allocate (instead of running a sequencer)",
     )
     parser.add_argument("--cell", default=None,
-                        help="cell YAML or name in configs/cells/ (default gp4_dual)")
+                        help="cell YAML or name in configs/cells/ (default: the allocator's "
+                             "params, gp4_dual)")
     parser.add_argument("--time-limit", type=seconds, default=None, metavar="S",
                         help="MILP time limit in seconds")
     parser.add_argument("--out", type=Path, default=None, metavar="PLAN.json",
@@ -40,51 +37,36 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.set_defaults(func=run)
 
 
-def _pick(installed: list[str], configured: str | None, preferred: tuple[str, ...]) -> str | None:
-    if configured:
-        return configured
-    for name in preferred:
-        if name in installed:
-            return name
-    return installed[0] if installed else None
-
-
-def obtain_sequence(design: BrickDesign, args: argparse.Namespace, config: P2PConfig
+def obtain_sequence(design: BrickDesign, args: argparse.Namespace, stages: Stages
                     ) -> tuple[AssemblySequence, str]:
-    """The sequence and where it came from: --sequence, else a sequencer plugin, else file
-    order."""
+    """The sequence and where it came from: --sequence, else the configured sequencer, else
+    (the config sets it to null, or no sequencer can load) the file order."""
     if args.sequence is not None:
         return AssemblySequence.load(args.sequence), f"file {args.sequence}"
-    allow, deny = config.plugins.allow, config.plugins.deny
-    sequencers = [p.name for p in registry.installed("sequencer", allow=allow, deny=deny)]
-    # The default config names a sequencer; when none at all can load (none installed, or
-    # the allow/deny lists exclude them all) the file order is the documented fallback.
-    chosen = _pick(sequencers, config.sequencer.name if config.sequencer else None,
-                   (PREFERRED_SEQUENCER,)) if sequencers else None
-    if chosen is None:
+    config = stages.config
+    unchecked = "every brick placed down, no supports, stability not checked"
+    if not stages.enabled("sequencer"):
+        return file_order_sequence(design), (
+            f"design file order (the config sets sequencer to null and no --sequence was "
+            f"given): {unchecked}")
+    # When no sequencer at all can load (none installed, or the allow/deny lists exclude
+    # them all) the file order is the documented fallback.
+    if not registry.installed("sequencer", allow=config.plugins.allow, deny=config.plugins.deny):
         return file_order_sequence(design), (
             "design file order (no sequencer plugin is installed and no --sequence was "
-            "given): every brick placed down, no supports, stability not checked")
-    params = config.sequencer.params if config.sequencer else {}
-    sequencer = registry.create("sequencer", chosen, params, allow=allow, deny=deny)
-    checkers = [p.name for p in registry.installed("stability", allow=allow, deny=deny)]
-    stability_name = _pick(checkers, config.stability.name if config.stability else None,
-                           PREFERRED_STABILITY)
-    stability_params = config.stability.params if config.stability else {}
-    stability = registry.create("stability", stability_name or "highs", stability_params,
-                                allow=allow, deny=deny)
-    return sequencer.sequence(design, stability, config.run.seed), f"sequencer {chosen}"
+            f"given): {unchecked}")
+    stages.plugin("stability", needed_by="the sequencer")  # the one-line error comes first
+    sequence = stages.sequence(design)
+    return sequence, f"sequencer {stages.plugin_name('sequencer')}"
 
 
-def _allocator(args: argparse.Namespace, config: P2PConfig) -> Any:
-    name = config.allocator.name if config.allocator else DEFAULT_ALLOCATOR
-    params = dict(config.allocator.params) if config.allocator else {}
+def _allocator_params(args: argparse.Namespace) -> dict[str, Any]:
+    params: dict[str, Any] = {}
     if args.cell is not None:
         params["cell"] = args.cell
     if args.time_limit is not None:
         params["time_limit_s"] = args.time_limit
-    return registry.create("allocator", name, params, allow=config.plugins.allow,
-                           deny=config.plugins.deny)
+    return params
 
 
 def summary(plan: TaskPlan, sequence: AssemblySequence, source: str,
@@ -152,9 +134,11 @@ def run(args: argparse.Namespace) -> int:
         check_output_file(args.out, "--out")
     design = read_design(args, config).design
     started = time.perf_counter()
-    sequence, source = obtain_sequence(design, args, config)
+    stages = Stages.for_command(config, {}, warn, {"allocator": _allocator_params(args)})
+    stages.plugin("allocator")  # a null allocator fails before any sequence is searched
+    sequence, source = obtain_sequence(design, args, stages)
     sequence_time = time.perf_counter() - started
-    plan = _allocator(args, config).allocate(design, sequence)
+    plan = stages.allocate(design, sequence)
     data = summary(plan, sequence, source, sequence_time)
     if args.out is not None:
         data["plan_path"] = str(plan.save(args.out))

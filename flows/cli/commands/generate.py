@@ -17,13 +17,11 @@ from p2p_core.errors import InputError, StageError
 from p2p_core.formats import save_design
 from p2p_core.generation.heads import HeadOutcome, HeadPlan, run_heads
 from p2p_core.generation.prompt import validate_prompt
+from p2p_core.resolution import overridden, required, resolve, with_params
 from p2p_flows.cli.arguments import int_in, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
 from p2p_flows.cli.out_paths import check_output_dir
-from p2p_flows.cli.output import emit
-
-DEFAULT_GENERATOR = "procedural"
-DEFAULT_STABILITY = "piqp"
+from p2p_flows.cli.output import emit, warn
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -34,8 +32,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--seed", type=seed, default=None, help="run seed; head k uses seed+k")
     parser.add_argument("--strict", action="store_true",
                         help="an unknown object is an error instead of the nearest category")
-    parser.add_argument("--generator", default=None, help="generator plugin (default procedural)")
-    parser.add_argument("--stability", default=None, help="stability plugin (default piqp)")
+    parser.add_argument("--generator", default=None,
+                        help="generator plugin (default: the config's, procedural)")
+    parser.add_argument("--stability", default=None,
+                        help="stability plugin (default: the config's, piqp)")
     parser.add_argument("--workers", type=int_in(1, 256), default=None,
                         help="parallel workers, 1..256 (default: the CPU cores)")
     parser.add_argument("--out", type=Path, required=True, help="folder for the candidates")
@@ -45,22 +45,20 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def _plan(args: argparse.Namespace) -> HeadPlan:
-    config = read_config(args)
-    generator = args.generator or (config.generator.name if config.generator else
-                                   DEFAULT_GENERATOR)
-    params: dict[str, Any] = {}
-    if config.generator is not None and config.generator.name == generator:
-        params = dict(config.generator.params)
+    """The heads' plugins: the config's generator and stability checker, or the ones the
+    options name (each worker builds its own from these names and params)."""
+    config, notes = overridden(read_config(args), {
+        "generator": ("--generator", args.generator), "stability": ("--stability", args.stability)})
+    for note in notes:
+        warn(note)
     if args.strict:
-        params["strict"] = True
-    stability = args.stability or (config.stability.name if config.stability else
-                                   DEFAULT_STABILITY)
-    stability_params: dict[str, Any] = {}
-    if config.stability is not None and config.stability.name == stability:
-        stability_params = dict(config.stability.params)
+        config = with_params(config, "generator", {"strict": True})
+    generator = required(resolve(config, "generator"), "--generator")
+    stability = required(resolve(config, "stability"), "--stability")
     allow = tuple(config.plugins.allow) if config.plugins.allow is not None else None
-    return HeadPlan(generator, stability, params, stability_params, config.inventory,
-                    config.run.world, allow, tuple(config.plugins.deny))
+    return HeadPlan(generator.name, stability.name, dict(generator.params),
+                    dict(stability.params), config.inventory, config.run.world, allow,
+                    tuple(config.plugins.deny))
 
 
 def _write(candidate: Candidate, out: Path) -> dict[str, Any]:

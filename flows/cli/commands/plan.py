@@ -1,45 +1,47 @@
 """p2p plan FILE: assembly sequence -> task allocation -> motions -> temporal plan graph.
 
-Runs the stages directly (no Prefect) through :class:`p2p_flows.stages.Stages`. Stages the
-config leaves null get the built-in defaults below; a configured plugin that is not
-installed fails with the installed names (exit 2). The artifacts go into ``--out`` (default:
-a new folder under the config's ``run.out_dir``), with ``summary.json`` listing them;
-``plan_path`` is that summary.
+Runs the robot chain's middle stages directly (no Prefect) through
+:class:`p2p_flows.stages.Stages`, in the stage table's order (sequencer, allocator, motion
+planner, scheduler; the robot backend answers the collision checks). A stage the config sets
+to null ends the plan there (``found: false``, the reason says which); a configured plugin
+that is not installed fails with the installed names (exit 2). The artifacts go into
+``--out`` (default: a new folder under the config's ``run.out_dir``) under the stage table's
+file names (``sequence.json``, ``allocation.json``, ``motion.json``, ``tpg.json``), with
+``summary.json`` listing them; ``plan_path`` is that summary.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from p2p_core import registry
-from p2p_core.artifacts import AssemblySequence, MotionPlan, TaskPlan, TemporalPlanGraph
+from p2p_core.artifacts import MotionPlan, TaskPlan, TemporalPlanGraph
 from p2p_core.artifacts.run import RunSummary
+from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.errors import PluginNotFoundError
 from p2p_core.runs import RunFolder, new_run_dir
+from p2p_core.stage_table import CHAIN, StageSpec
 from p2p_flows.cli.arguments import seed
 from p2p_flows.cli.common import (
     add_config_arguments,
     add_design_argument,
     read_config,
     read_design,
-    with_stage_defaults,
+    with_seed,
 )
 from p2p_flows.cli.out_paths import check_output_dir
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
-DEFAULTS = {
-    "stability": "piqp",
-    "sequencer": "disassembly",
-    "allocator": "milp",
-    "motion_planner": "rrtconnect",
-    "scheduler": "tpg",
-    "robot": "pybullet",
-}
+# the chain without its first (stability) and last (simulation) stage
+PLAN_STAGES: tuple[StageSpec, ...] = CHAIN[1:-1]
+# the stages a plan runs, and those their plugins use (stability, the robot's world)
+NEEDED = tuple(dict.fromkeys(name for s in PLAN_STAGES for name in (s.name, *s.uses)))
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -55,14 +57,16 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def planning_config(config: P2PConfig, seed: int | None) -> P2PConfig:
-    """Fill the null stages of the config with the defaults, and apply --seed."""
-    return with_stage_defaults(config, DEFAULTS, seed)
+    """The config with ``--seed`` applied (a null stage stays null: the plan ends there)."""
+    return with_seed(config, seed)
 
 
 def check_installed(config: P2PConfig) -> None:
-    """Every stage's plugin must be installed; say which are, before any work is done."""
-    for stage in DEFAULTS:
+    """Every configured stage's plugin must be installed; say which are, before any work."""
+    for stage in NEEDED:
         choice = getattr(config, stage)
+        if choice is None:
+            continue
         names = [p.name for p in registry.installed(stage, allow=config.plugins.allow,
                                                     deny=config.plugins.deny)]
         if choice.name not in names:
@@ -78,6 +82,46 @@ def _timed(times: dict[str, float], key: str, call: Any) -> Any:
     return result
 
 
+def _calls(stages: Stages, design: BrickDesign, artifacts: dict[str, Any],
+           times: dict[str, float]) -> dict[str, Callable[[], Any]]:
+    """Each plan stage's call, timed under its step (motion planning re-allocates without
+    each choice it fails on: the task plan kept is the one the motions were planned for)."""
+    def move() -> MotionPlan:
+        sequence = artifacts["sequence"]
+        moved = stages.move(
+            design, sequence, artifacts["allocation"],
+            allocate=lambda avoid: _timed(
+                times, "allocation", lambda: stages.allocate(design, sequence, avoid)),
+            plan_motion=lambda p: _timed(times, "motion", lambda: stages.plan_motion(design, p)))
+        artifacts["allocation"] = moved.plan
+        return moved.motion
+
+    return {
+        "sequencer": lambda: _timed(times, "sequence", lambda: stages.sequence(design)),
+        "allocator": lambda: _timed(times, "allocation", lambda: stages.allocate(
+            design, artifacts["sequence"])),
+        "motion_planner": move,
+        "scheduler": lambda: _timed(times, "tpg", lambda: stages.schedule(
+            artifacts["allocation"], artifacts["motion"])),
+    }
+
+
+def plan_chain(stages: Stages, design: BrickDesign, times: dict[str, float]
+               ) -> tuple[dict[str, Any], str]:
+    """The plan's artifacts by role, and why it stopped ("" when a TPG was found)."""
+    artifacts: dict[str, Any] = {}
+    calls = _calls(stages, design, artifacts, times)
+    for stage in PLAN_STAGES:
+        if not stages.enabled(stage.name):
+            return artifacts, (f"the config sets {stage.name} to null: the plan stops before "
+                               f"the {stage.step}")
+        artifacts[stage.role] = calls[stage.name]()
+        reason = stage.reason(artifacts[stage.role])
+        if reason is not None:
+            return artifacts, reason
+    return artifacts, ""
+
+
 def run(args: argparse.Namespace) -> int:
     config = planning_config(read_config(args), args.seed)
     check_installed(config)
@@ -87,40 +131,13 @@ def run(args: argparse.Namespace) -> int:
         check_output_dir(Path(config.run.out_dir), "run.out_dir")
     loaded = read_design(args, config)
     design = loaded.design
-    stages = Stages(config)
+    stages = Stages(config, needed_by="p2p plan")
     times: dict[str, float] = {}
     began = time.perf_counter()
-    artifacts: dict[str, Any] = {}
-    reason = ""
-    sequence: AssemblySequence = _timed(times, "sequence", lambda: stages.sequence(design))
-    artifacts["sequence"] = sequence
-    if not sequence.found:
-        reason = f"no assembly sequence: {sequence.reason}"
-    else:
-        plan: TaskPlan = _timed(times, "allocation", lambda: stages.allocate(design, sequence))
-        artifacts["allocation"] = plan
-        if not plan.feasible:
-            reason = f"task allocation infeasible: {plan.reason}"
-        else:
-            moved = stages.move(
-                design, sequence, plan,
-                allocate=lambda avoid: _timed(
-                    times, "allocation", lambda: stages.allocate(design, sequence, avoid)),
-                plan_motion=lambda p: _timed(times, "motion",
-                                             lambda: stages.plan_motion(design, p)))
-            plan, motion = moved.plan, moved.motion
-            artifacts["allocation"], artifacts["motion"] = plan, motion
-            if not motion.found:
-                reason = f"no motion plan: {motion.failure}"
-            else:
-                tpg: TemporalPlanGraph = _timed(times, "tpg",
-                                                lambda: stages.schedule(plan, motion))
-                artifacts["tpg"] = tpg
-                if not tpg.found:
-                    reason = f"no temporal plan graph: {tpg.reason}"
+    artifacts, reason = plan_chain(stages, design, times)
     times["total"] = time.perf_counter() - began
-    for key in ("sequence", "allocation", "motion", "tpg"):
-        times.setdefault(key, 0.0)
+    for stage in PLAN_STAGES:
+        times.setdefault(stage.step, 0.0)
     out = args.out if args.out is not None else new_run_dir(Path(config.run.out_dir),
                                                             f"plan-{args.file.stem}")
     summary_path = _write(out, design, artifacts, config, args, times, reason)
@@ -134,10 +151,9 @@ def _write(out: Path, design: Any, artifacts: dict[str, Any], config: P2PConfig,
     out.mkdir(parents=True, exist_ok=True)
     folder = RunFolder(out)
     folder.artifact("design", design, "design.json")
-    names = {"sequence": "sequence.json", "allocation": "taskplan.json",
-             "motion": "motion.json", "tpg": "tpg.json"}
-    for role, artifact in artifacts.items():
-        folder.artifact(role, artifact, names[role])
+    for stage in PLAN_STAGES:
+        if stage.role in artifacts:
+            folder.artifact(stage.role, artifacts[stage.role], stage.file or "")
     found = not reason
     summary = RunSummary(
         run_dir=str(out), design_file=str(args.file), seed=config.run.seed,

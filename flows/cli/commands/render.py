@@ -1,9 +1,10 @@
 """p2p render FILE -o OUT.png|OUT.html: a picture or a 3D viewer of a design.
 
 The output's extension picks the renderer: ``.png`` the ``raster`` plugin, ``.html`` the
-``html`` viewer. ``--heatmap`` colours each brick by its stability score from the
-``--solver`` plugin (``piqp`` by default); ``--sequence`` gives an assembly order (the viewer's
-step slider; with ``--step K`` a PNG of step K).
+``html`` viewer (with the config's renderer params where it names the same plugin).
+``--heatmap`` colours each brick by its stability score from the ``--solver`` plugin (by
+default the config's stability stage, ``piqp``); ``--sequence`` gives an assembly order
+(the viewer's step slider; with ``--step K`` a PNG of step K).
 """
 
 from __future__ import annotations
@@ -13,15 +14,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence, StabilityReport
 from p2p_core.atomic import write_bytes_atomic
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError, PluginNotFoundError
 from p2p_core.rendering import NAMED_VIEWS
-from p2p_flows.cli.common import add_design_argument, read_design
+from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.out_paths import check_output_file
-from p2p_flows.cli.output import emit
+from p2p_flows.cli.output import emit, warn
+from p2p_flows.stages import Stages
 
 RENDERER_BY_SUFFIX = {".png": "raster", ".html": "html"}
 
@@ -37,30 +38,33 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--size", type=int, default=512, help="picture edge in pixels")
     parser.add_argument("--heatmap", action="store_true",
                         help="colour bricks by stability score (failing bricks red)")
-    parser.add_argument("--solver", default="piqp", help="stability plugin for --heatmap")
+    parser.add_argument("--solver", default=None,
+                        help="stability plugin for --heatmap (default: the config's, piqp)")
     parser.add_argument("--sequence", type=Path, default=None,
                         help="an AssemblySequence JSON: the order for steps")
     parser.add_argument("--step", type=int, default=None,
                         help="with --sequence: picture of step K (1 = first brick)")
     parser.add_argument("--json", action="store_true", help="print one JSON document")
+    add_config_arguments(parser)
     parser.set_defaults(func=run)
 
 
-def renderer_for(path: Path) -> Any:
+def renderer_name(path: Path) -> str:
     suffix = path.suffix.lower()
     if suffix not in RENDERER_BY_SUFFIX:
         raise InputError(
             f"{path}: unknown output type {suffix or '(no extension)'!r}; use .png or .html"
         )
-    return registry.create("renderer", RENDERER_BY_SUFFIX[suffix])
+    return RENDERER_BY_SUFFIX[suffix]
 
 
-def stability_report(design: BrickDesign, solver: str) -> StabilityReport:
+def stability_report(design: BrickDesign, stages: Stages) -> StabilityReport:
     try:
-        checker = registry.create("stability", solver)
+        checker = stages.plugin("stability", flag="--solver", needed_by="--heatmap")
     except (ImportError, AttributeError) as exc:
         raise PluginNotFoundError(
-            f"--heatmap: stability plugin {solver!r} cannot be loaded ({exc})"
+            f"--heatmap: stability plugin {stages.plugin_name('stability')!r} cannot be "
+            f"loaded ({exc})"
         ) from None
     report: StabilityReport = checker.check(design)
     return report
@@ -85,11 +89,15 @@ def read_order(path: Path | None, step: int | None) -> tuple[list[int] | None, i
 
 def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
-    renderer = renderer_for(args.out)
+    chosen = renderer_name(args.out)
+    stages = Stages.for_command(read_config(args), {
+        "renderer": ("-o", chosen),
+        "stability": ("--solver", args.solver if args.heatmap else None)}, warn)
+    renderer = stages.plugin("renderer")
     check_output_file(args.out, "-o")
     design = read_design(args).design
     order, highlight = read_order(args.sequence, args.step)
-    report = stability_report(design, args.solver) if args.heatmap else None
+    report = stability_report(design, stages) if args.heatmap else None
     data = renderer.render(
         design, view=args.view, size=args.size,
         scores=report.scores if report is not None else None,

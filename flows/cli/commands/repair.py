@@ -1,7 +1,8 @@
 """p2p repair FILE --out FIXED: minimal edits that make a design robot-buildable.
 
 Runs the configured repairer (``repairer:``, default ``retile``) through
-:class:`p2p_flows.stages.Stages`, judged by the configured sequencer and stability plugins.
+:class:`p2p_flows.stages.Stages`, judged by the configured sequencer and stability plugins
+(a config that sets one of the three to null is told so in one line, exit 2).
 FIXED is written (atomically, format by extension) only when the design is buildable, as
 given or after the edits; it is never the input file. When edits were made and a renderer
 is configured, the pictures before and after go beside it (FIXED's stem + ``.before.png``
@@ -22,6 +23,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.config import P2PConfig
 from p2p_core.errors import InputError
 from p2p_core.formats import save_design
+from p2p_core.stage_table import spec
 from p2p_flows.cli.arguments import seed
 from p2p_flows.cli.commands.sequence import ldraw_steps
 from p2p_flows.cli.common import (
@@ -29,14 +31,14 @@ from p2p_flows.cli.common import (
     add_design_argument,
     read_config,
     read_design,
-    with_stage_defaults,
+    with_seed,
 )
 from p2p_flows.cli.out_paths import check_output_file
 from p2p_flows.cli.output import emit
 from p2p_flows.stages import Stages
 
-# Stages a config leaves null get these: `p2p repair` asks for a repair explicitly.
-DEFAULTS = {"stability": "piqp", "sequencer": "disassembly", "repairer": "retile"}
+# the stages a repair runs: the repairer and the judges of its edits
+NEEDED = ("repairer", *spec("repairer").uses)
 # A fixed design must load again: the BrickLink parts list (.xml) is not a design.
 OUT_SUFFIXES = (".json", ".ldr", ".mpd", ".txt")
 
@@ -56,8 +58,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def repair_config(config: P2PConfig, seed: int | None) -> P2PConfig:
-    """Fill the null stages repair needs with the defaults, and apply --seed."""
-    return with_stage_defaults(config, DEFAULTS, seed)
+    """The config with ``--seed`` applied."""
+    return with_seed(config, seed)
 
 
 def check_out(file: Path, out: Path) -> None:
@@ -77,7 +79,9 @@ def run(args: argparse.Namespace) -> int:
     check_out(args.file, args.out)
     loaded = read_design(args, config)
     design = loaded.design
-    stages = Stages(config)
+    stages = Stages(config, needed_by="this command")
+    for stage in NEEDED:  # a null one is said in one line before any work
+        stages.plugin(stage)
     report: RepairReport = stages.repair(design)
     written: Path | None = None
     pictures: dict[str, Path] = {}

@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError
@@ -14,10 +13,8 @@ from p2p_core.formats import save_design
 from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.out_paths import check_output_file
-from p2p_flows.cli.output import emit
-
-DEFAULT_SOLVER = "piqp"
-DEFAULT_SEQUENCER = "disassembly"
+from p2p_flows.cli.output import emit, warn
+from p2p_flows.stages import Stages
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -29,12 +26,12 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--out", type=Path, default=None, metavar="SEQ.json",
                         help="also write the AssemblySequence artifact")
     parser.add_argument("--solver", default=None, metavar="NAME",
-                        help="the p2p.stability plugin: piqp (default) or highs")
+                        help="the p2p.stability plugin (default: the config's, piqp)")
     parser.add_argument("--sequencer", default=None, metavar="NAME",
-                        help="the p2p.sequencers plugin (default: disassembly)")
+                        help="the p2p.sequencers plugin (default: the config's, disassembly)")
     parser.add_argument("--seed", type=seed, default=None, help="search seed (default: run.seed)")
     parser.add_argument("--time-budget", type=seconds, default=None, metavar="S",
-                        help="search time limit in seconds (default 60)")
+                        help="search time limit in seconds (default: the sequencer's params)")
     add_config_arguments(parser)
     parser.set_defaults(func=run)
 
@@ -49,9 +46,12 @@ def run(args: argparse.Namespace) -> int:
     for flag, path in (("--out", args.out), ("--ldr", args.ldr)):
         if path is not None:
             check_output_file(path, flag)
-    checker = _plugin(config, "stability", args.solver, DEFAULT_SOLVER, {})
     extra = {"time_budget_s": args.time_budget} if args.time_budget is not None else {}
-    sequencer = _plugin(config, "sequencer", args.sequencer, DEFAULT_SEQUENCER, extra)
+    stages = Stages.for_command(
+        config, {"stability": ("--solver", args.solver),
+                 "sequencer": ("--sequencer", args.sequencer)}, warn, {"sequencer": extra})
+    checker = stages.plugin("stability", flag="--solver")
+    sequencer = stages.plugin("sequencer", flag="--sequencer")
     seed = config.run.seed if args.seed is None else args.seed
     sequence: AssemblySequence = sequencer.sequence(design, checker, seed)
     data = summary(sequence, design)
@@ -61,16 +61,6 @@ def run(args: argparse.Namespace) -> int:
         data["ldr_path"] = str(save_design(design, args.ldr, steps=ldraw_steps(design, sequence)))
     emit(data, as_json=args.json, human=human(sequence, design, str(args.file), data))
     return 0
-
-
-def _plugin(config: Any, stage: str, flag: str | None, default: str,
-            extra: dict[str, Any]) -> Any:
-    choice = getattr(config, stage)
-    name = flag or (choice.name if choice else default)
-    params = dict(choice.params) if choice and choice.name == name else {}
-    params.update(extra)
-    return registry.create(stage, name, params, allow=config.plugins.allow,
-                           deny=config.plugins.deny)
 
 
 def ldraw_steps(design: BrickDesign, sequence: AssemblySequence) -> list[list[int]]:

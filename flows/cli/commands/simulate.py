@@ -2,8 +2,9 @@
 
 PLAN is what ``p2p plan --out DIR`` wrote (the folder, its summary.json, motion.json or
 tpg.json; see :mod:`p2p_flows.twin.plan_files`). The robot backend is ``--backend`` (default:
-the config's robot stage when it names one, else ``pybullet``), built through the registry
-with the config's params for it, then the flags below on top. The ExecutionReport is written
+the config's robot stage, ``pybullet``; a config that sets it to null needs ``--backend``),
+built through :class:`p2p_flows.stages.Stages` with the config's params where they apply
+to it, then the flags below on top. The ExecutionReport is written
 to ``--out`` (default: ``simulation.json`` in the plan folder, which the folder's summary then
 lists).
 """
@@ -14,18 +15,20 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from p2p_core import registry
 from p2p_core.artifacts import ExecutionReport, RunSummary
 from p2p_core.artifacts.execution import InjectionSpec
-from p2p_core.config import P2PConfig
+from p2p_core.config import PluginChoice
 from p2p_core.errors import InputError
+from p2p_core.resolution import required, resolve
+from p2p_core.stage_table import spec
 from p2p_flows.cli.arguments import seconds, seed
 from p2p_flows.cli.common import add_config_arguments, read_config
 from p2p_flows.cli.out_paths import check_output_file
-from p2p_flows.cli.output import emit
+from p2p_flows.cli.output import emit, warn
+from p2p_flows.stages import Stages
 from p2p_flows.twin.plan_files import PlanFiles, read_plan
 
-DEFAULT_BACKEND = "pybullet"
+SIMULATION = spec("robot")  # the report's role and file in the plan folder
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -39,7 +42,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.add_argument("--seed", type=seed, default=None, metavar="S",
                         help="seed of the failure injection (default: the config's run.seed)")
     parser.add_argument("--backend", default=None, metavar="NAME",
-                        help="p2p.robots backend: pybullet (default) or trajectory-export")
+                        help="p2p.robots backend (default: the config's, pybullet): pybullet "
+                             "or trajectory-export")
     parser.add_argument("--out", type=Path, default=None, metavar="REPORT.json",
                         help="where to write the ExecutionReport")
     parser.add_argument("--export", type=Path, default=None, metavar="FILE.json",
@@ -58,12 +62,6 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.set_defaults(func=run)
 
 
-def _backend_name(args: argparse.Namespace, config: P2PConfig) -> str:
-    if args.backend:
-        return str(args.backend)
-    return config.robot.name if config.robot is not None else DEFAULT_BACKEND
-
-
 def _frame_size(text: str) -> tuple[int, int]:
     width, sep, height = text.lower().partition("x")
     if not sep or not width.isdigit() or not height.isdigit():
@@ -71,13 +69,11 @@ def _frame_size(text: str) -> tuple[int, int]:
     return int(width), int(height)
 
 
-def backend_params(name: str, args: argparse.Namespace, config: P2PConfig,
+def backend_params(choice: PluginChoice, args: argparse.Namespace,
                    plan: PlanFiles) -> dict[str, Any]:
-    """The config's params for this backend, with the command's flags on top."""
-    params: dict[str, Any] = {}
-    if config.robot is not None and config.robot.name == name:
-        params = dict(config.robot.params)
-    if name == "trajectory-export":
+    """The resolved backend's params, with the command's flags on top."""
+    params: dict[str, Any] = dict(choice.params)
+    if choice.name == "trajectory-export":
         params["out"] = str(args.export or plan.folder / "trajectories.json")
         return params
     execution = dict(params.get("execution", {}))
@@ -104,14 +100,18 @@ def run(args: argparse.Namespace) -> int:
         if path is not None:
             check_output_file(path, flag)
     plan = read_plan(args.plan)
-    name = _backend_name(args, config)
-    if name != "trajectory-export" and (args.export is not None):
+    resolved = resolve(config, "robot", args.backend, flag="--backend")
+    if resolved.note:
+        warn(resolved.note)
+    choice = required(resolved, "--backend")
+    if choice.name != "trajectory-export" and (args.export is not None):
         raise InputError("--export is an option of the trajectory-export backend")
-    backend = registry.create("robot", name, backend_params(name, args, config, plan),
-                              allow=config.plugins.allow, deny=config.plugins.deny)
+    robot = PluginChoice(name=choice.name, params=backend_params(choice, args, plan))
+    backend = Stages(config.model_copy(update={"robot": robot}),
+                     needed_by="this command").plugin("robot")
     seed = args.seed if args.seed is not None else config.run.seed
     report: ExecutionReport = backend.execute(plan.design, plan.motion, plan.tpg, seed)
-    out = args.out if args.out is not None else plan.folder / "simulation.json"
+    out = args.out if args.out is not None else plan.folder / (SIMULATION.file or "")
     report.save(out)
     _record(plan, out, report)
     data = summary(report, out)
@@ -127,7 +127,7 @@ def _record(plan: PlanFiles, out: Path, report: ExecutionReport) -> None:
         relative = out.resolve().relative_to(plan.folder.resolve())
     except ValueError:
         return
-    files = {**plan.summary.files, "simulation": str(relative)}
+    files = {**plan.summary.files, SIMULATION.role: str(relative)}
     if report.video_path:
         files["video"] = report.video_path
     updated = plan.summary.model_copy(update={"files": files, "simulated": report.success})

@@ -8,7 +8,6 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from p2p_core import registry
 from p2p_core.artifacts.stability import (
     StabilityReport,
     StabilityRequest,
@@ -19,9 +18,8 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError
 from p2p_core.pydantic_errors import describe, one_line
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
-from p2p_flows.cli.output import emit
-
-DEFAULT_SOLVER = "piqp"
+from p2p_flows.cli.output import emit, warn
+from p2p_flows.stages import Stages
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -44,7 +42,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     parser.add_argument(
         "--solver", default=None, metavar="NAME",
-        help="a p2p.stability plugin: piqp (default), highs, connectivity",
+        help="a p2p.stability plugin (default: the config's stability, piqp): piqp, highs, "
+             "connectivity",
     )
     add_config_arguments(parser)
     parser.set_defaults(func=run)
@@ -153,11 +152,8 @@ def run(args: argparse.Namespace) -> int:
     config = read_config(args)
     design = read_design(args, config).design
     request = parse_request(args)
-    choice = config.stability
-    name = args.solver or (choice.name if choice else DEFAULT_SOLVER)
-    params = choice.params if choice and choice.name == name else {}
-    checker = registry.create("stability", name, params, allow=config.plugins.allow,
-                              deny=config.plugins.deny)
+    stages = Stages.for_command(config, {"stability": ("--solver", args.solver)}, warn)
+    checker = stages.plugin("stability", flag="--solver")
     report = checker.check(design, request)
     emit(summary(report, design), as_json=args.json, human=human(report, design, str(args.file)))
     return 0
