@@ -34,6 +34,7 @@ from p2p_core.learning.evaluation import (
     to_csv,
     to_markdown,
 )
+from p2p_core.run_folder import candidate_prefix
 from p2p_core.runs import RunFolder, slugify
 from p2p_core.stage_table import CHAIN
 from p2p_core.validation import design_problems
@@ -119,7 +120,7 @@ class _PromptRun:
             try:
                 candidate = self.candidates[k]
                 result = run_chain(self.stages, candidate.design, self.folder,
-                                   prefix=f"c{k}-", given=candidate.build_order)
+                                   prefix=candidate_prefix(k), given=candidate.build_order)
                 self.tried[k] = _Tried(result, None)
             except Exception as exc:  # a crashing stage fails this candidate, visibly
                 self.tried[k] = _Tried(None, f"candidate {k}: {exc.__class__.__name__}: {exc}")

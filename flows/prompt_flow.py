@@ -21,6 +21,7 @@ from p2p_core.atomic import sweep_stale_temp_files
 from p2p_core.chain_order import verified_first
 from p2p_core.config import P2PConfig
 from p2p_core.generation.prompt import validate_prompt
+from p2p_core.run_folder import candidate_prefix
 from p2p_core.runs import RunFolder, new_run_dir
 from p2p_core.stage_table import spec
 from p2p_flows import tasks
@@ -135,7 +136,7 @@ def run_prompt(config: P2PConfig, prompt: str, run_dir: Path) -> RunSummary:
     tried = order[: config.run.max_candidates_tried]
     for n, index in enumerate(tried, start=1):
         chain = chains[index] = run_chain(stages, candidates[index].design, folder,
-                                          prefix=f"c{index}-",
+                                          prefix=candidate_prefix(index),
                                           given=candidates[index].build_order,
                                           attempt=Attempt(index, n, len(tried)))
         for stage, seconds in chain.times_s.items():

@@ -13,8 +13,9 @@ from p2p_core.artifacts import AssemblySequence, RunSummary
 from p2p_core.bricks import DEFAULT_INVENTORY, BrickDesign, Inventory
 from p2p_core.errors import InputError
 from p2p_core.formats import load_design
-
-SUMMARY = "summary.json"
+from p2p_core.run_folder import SUMMARY, read_summary, summary_file
+from p2p_core.run_folder import inside as path_inside
+from p2p_core.stage_table import spec
 
 
 @dataclass(frozen=True)
@@ -28,9 +29,8 @@ class BookletSource:
 
 def inside(root: Path, relative: str) -> Path:
     """``root / relative``, refused when it leaves ``root`` (``..``, absolute, symlinks)."""
-    base = root.resolve()
-    path = (base / relative).resolve()
-    if not path.is_relative_to(base):
+    path = path_inside(root, relative)
+    if path is None:
         raise InputError(f"{root}: the run summary points outside the run folder ({relative!r})")
     return path
 
@@ -45,9 +45,9 @@ def read_source(path: Path, inventory: Inventory = DEFAULT_INVENTORY) -> Booklet
 
 
 def read_run(run_dir: Path, inventory: Inventory = DEFAULT_INVENTORY) -> BookletSource:
-    if not (run_dir / SUMMARY).is_file():
+    summary = read_summary(run_dir)
+    if summary is None:
         raise InputError(f"{run_dir}: not a run folder (no {SUMMARY}) and not a design file")
-    summary = RunSummary.load(run_dir / SUMMARY)
     if "best.json" not in summary.files:
         raise InputError(f"{run_dir}: the run has no best design ({summary.status}: "
                          f"{summary.error or 'no candidate'})")
@@ -63,9 +63,6 @@ def read_run(run_dir: Path, inventory: Inventory = DEFAULT_INVENTORY) -> Booklet
 
 
 def run_sequence(run_dir: Path, summary: RunSummary) -> AssemblySequence | None:
-    """The sequence the run found for its best design (prompt runs prefix ``c<best>-``)."""
-    roles = [f"c{summary.best}-sequence"] if summary.best is not None else []
-    for role in [*roles, "sequence"]:
-        if role in summary.files:
-            return AssemblySequence.load(inside(run_dir, summary.files[role]))
-    return None
+    """The sequence the run found for its best design (a prompt run's ``c<best>-``)."""
+    relative = summary_file(summary, spec("sequencer").role)
+    return AssemblySequence.load(inside(run_dir, relative)) if relative is not None else None

@@ -11,15 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TypeVar
 
-from p2p_core.artifact import Artifact
 from p2p_core.artifacts import MotionPlan, RunSummary, TemporalPlanGraph, load_artifact
 from p2p_core.bricks import BrickDesign
 from p2p_core.errors import InputError
-
-T = TypeVar("T", bound=Artifact)
-ROLE_FILES = {"motion": "motion.json", "tpg": "tpg.json", "design": "design.json"}
+from p2p_core.run_folder import RunFiles
 
 
 @dataclass(frozen=True)
@@ -35,56 +31,26 @@ def read_plan(path: Path) -> PlanFiles:
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
     if path.is_dir():
-        return _from_folder(path, None)
+        return _complete(RunFiles.read(path))
     artifact = load_artifact(path)
     if isinstance(artifact, RunSummary):
-        return _from_folder(path.parent, artifact)
-    folder = path.parent
-    summary = _summary(folder)
+        return _complete(RunFiles(path.parent, artifact))
+    files = RunFiles.read(path.parent)
     if isinstance(artifact, MotionPlan):
-        tpg = _load(folder, summary, "tpg", TemporalPlanGraph)
-        return _complete(folder, summary, artifact, tpg)
+        return _complete(files, motion=artifact)
     if isinstance(artifact, TemporalPlanGraph):
-        motion = _load(folder, summary, "motion", MotionPlan)
-        return _complete(folder, summary, motion, artifact)
+        return _complete(files, tpg=artifact)
     raise InputError(f"{path}: a {type(artifact).__name__} is not a plan; give the folder of "
                      "`p2p plan --out DIR`, its summary.json, motion.json or tpg.json")
 
 
-def _summary(folder: Path) -> RunSummary | None:
-    path = folder / "summary.json"
-    return RunSummary.load(path) if path.is_file() else None
-
-
-def _from_folder(folder: Path, summary: RunSummary | None) -> PlanFiles:
-    summary = summary or _summary(folder)
-    motion = _load(folder, summary, "motion", MotionPlan)
-    tpg = _load(folder, summary, "tpg", TemporalPlanGraph)
-    return _complete(folder, summary, motion, tpg)
-
-
-def role_file(folder: Path, summary: RunSummary | None, role: str) -> Path:
-    """The file of a role: the summary's (the best candidate's in a prompt run), else the
-    default name."""
-    if summary is not None:
-        if summary.best is not None and f"c{summary.best}-{role}" in summary.files:
-            return folder / summary.files[f"c{summary.best}-{role}"]
-        if role in summary.files:
-            return folder / summary.files[role]
-    return folder / ROLE_FILES[role]
-
-
-def _load(folder: Path, summary: RunSummary | None, role: str, kind: type[T]) -> T:
-    path = role_file(folder, summary, role)
-    if not path.is_file():
-        why = f" (the plan stopped: {summary.error})" if summary and summary.error else ""
-        raise InputError(f"{folder}: no {kind.__name__} ({path.name}) in the plan{why}")
-    return kind.load(path)
-
-
-def _complete(folder: Path, summary: RunSummary | None, motion: MotionPlan,
-              tpg: TemporalPlanGraph) -> PlanFiles:
+def _complete(files: RunFiles, motion: MotionPlan | None = None,
+              tpg: TemporalPlanGraph | None = None) -> PlanFiles:
+    """The plan of the folder's best candidate (a prompt run's ``c<best>-motion``), the
+    artifacts given instead of their files."""
+    motion = motion or files.require("motion", MotionPlan)
+    tpg = tpg or files.require("tpg", TemporalPlanGraph)
     design = motion.design
     if design is None:
-        design = _load(folder, summary, "design", BrickDesign)
-    return PlanFiles(folder, design, motion, tpg, summary)
+        design = files.require("design", BrickDesign)
+    return PlanFiles(files.root, design, motion, tpg, files.summary)

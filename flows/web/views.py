@@ -21,6 +21,7 @@ from p2p_core.artifacts import (
 )
 from p2p_core.errors import InputError
 from p2p_core.instructions import InstructionBooklet
+from p2p_core.run_folder import read_summary, summary_file
 from p2p_flows.web.gantt import gantt
 from p2p_flows.web.pipelines import INSTRUCTIONS_DIR
 from p2p_flows.web.progress import run_progress
@@ -48,11 +49,9 @@ DOWNLOAD_ORDER = ("design.ldr", "design.txt", "design.json", "repaired.ldr", "re
 
 
 def load_summary(run_dir: Path) -> RunSummary | None:
-    path = run_dir / "summary.json"
-    if not path.is_file():
-        return None
+    """The run's summary; None when it has none or it cannot be read (yet)."""
     try:
-        return RunSummary.load(path)
+        return read_summary(run_dir)
     except InputError:
         return None
 
@@ -67,17 +66,9 @@ def _artifact(run_dir: Path, relative: str | None, cls: type[A]) -> A | None:
         return None
 
 
-def chain_file(summary: RunSummary, stage: str) -> str | None:
-    """The run's file of a chain stage (or of its repaired design, ``repaired.json``) for
-    its best design (``c<best>-`` in prompt runs)."""
-    if summary.best is not None and f"c{summary.best}-{stage}" in summary.files:
-        return summary.files[f"c{summary.best}-{stage}"]
-    return summary.files.get(stage)
-
-
 def _video(run_dir: Path, summary: RunSummary) -> str | None:
     """The twin's video: the simulation report's ``video_path``, else a file by role."""
-    report = _artifact(run_dir, chain_file(summary, "simulation"), ExecutionReport)
+    report = _artifact(run_dir, summary_file(summary, "simulation"), ExecutionReport)
     candidates = [report.video_path] if report is not None and report.video_path else []
     candidates += [rel for role, rel in summary.files.items()
                    if "video" in role or rel.lower().endswith(VIDEO_SUFFIXES)]
@@ -101,7 +92,7 @@ def run_files(run_dir: Path, summary: RunSummary | None) -> dict[str, str]:
             if role in summary.files:
                 table[name] = summary.files[role]
         for name, (_, role) in REPAIRED_FILES.items():
-            relative = chain_file(summary, role)  # the built design, when it was edited
+            relative = summary_file(summary, role)  # the built design, when it was edited
             if relative is not None:
                 table[name] = relative
         if "best.heatmap" in summary.files:
@@ -148,7 +139,7 @@ def _candidates(run_dir: Path, summary: RunSummary, base: str) -> list[dict[str,
 def repair_view(run_dir: Path, summary: RunSummary) -> dict[str, Any] | None:
     """What the repairer did to the run's design (None: it was not called): every edit,
     the share of bricks changed, or why no edit made it buildable."""
-    report = _artifact(run_dir, chain_file(summary, "repair"), RepairReport)
+    report = _artifact(run_dir, summary_file(summary, "repair"), RepairReport)
     if report is None:
         return None
     return {
@@ -203,11 +194,11 @@ def _plan(run_dir: Path, summary: RunSummary | None, files: dict[str, str],
                          for s in booklet.steps]
     if summary is None:
         return plan
-    tpg = _artifact(run_dir, chain_file(summary, "tpg"), TemporalPlanGraph)
+    tpg = _artifact(run_dir, summary_file(summary, "tpg"), TemporalPlanGraph)
     if tpg is not None:
-        task_plan = _artifact(run_dir, chain_file(summary, "allocation"), TaskPlan)
+        task_plan = _artifact(run_dir, summary_file(summary, "allocation"), TaskPlan)
         plan["gantt"], plan["gantt_note"] = gantt(tpg, task_plan), None
-    report = _artifact(run_dir, chain_file(summary, "simulation"), ExecutionReport)
+    report = _artifact(run_dir, summary_file(summary, "simulation"), ExecutionReport)
     if report is not None:
         plan["simulation"] = {"success": report.success, "makespan_s": report.makespan_s,
                               "collisions": report.collisions, "backend": report.backend}
