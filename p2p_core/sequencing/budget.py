@@ -1,13 +1,15 @@
 """The search's time budget: a deadline from the start, checked before each costly step.
 
-Every check of the budget reads :attr:`Budget.clock` (one place to say which seconds a
-budget counts); the times a search reports are wall time, measured by the caller.
+Every check of the budget reads :attr:`Budget.clock`: the searching thread's CPU seconds
+(:func:`p2p_core.search_clock.search_seconds`), so a search on a busy machine gets as much
+work done as alone; the times a search reports are wall time, measured by the caller.
 """
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
+
+from p2p_core.search_clock import search_seconds
 
 
 class OutOfTime(Exception):
@@ -15,7 +17,7 @@ class OutOfTime(Exception):
 
 
 class Budget:
-    def __init__(self, seconds: float, clock: Callable[[], float] = time.perf_counter):
+    def __init__(self, seconds: float, clock: Callable[[], float] = search_seconds):
         self.seconds, self.clock = seconds, clock
         self.deadline = 0.0
 
