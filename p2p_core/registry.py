@@ -7,8 +7,12 @@ its own ``pyproject.toml``::
     my-solver = "my_package.solver:MySolver"
 
 A plugin class has a ``Params`` pydantic model (its own config) and is built as
-``PluginClass(params)``. Optional attribute ``API_VERSION`` (default 1): a plugin built for
-another API version is skipped with a warning instead of failing later.
+``PluginClass(params)``. When it loads, the class is checked against its stage's Protocol
+(the stage table's, :mod:`p2p_core.stage_table`): one that lacks a method of it fails then,
+with a :class:`PluginNotFoundError` naming the plugin, its group and the missing methods,
+not later in the middle of a run. Optional attribute ``API_VERSION`` (default 1): a plugin
+built for another API version fails to load the same way (a
+:class:`PluginNotFoundError` that names both versions); it is never used.
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ import inspect
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
-from typing import Any
+from typing import Any, Generic, Protocol
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
@@ -144,7 +148,33 @@ def load_class(
             f"{group} plugin {name!r} was built for plugin API {version}, this p2p has "
             f"{API_VERSION}"
         )
+    check_protocol(cls, group, name)
     return cls  # type: ignore[no-any-return]
+
+
+def protocol_methods(protocol: type) -> tuple[str, ...]:
+    """The public methods a class must have to satisfy ``protocol`` (its own and those of
+    the Protocols it extends)."""
+    names: dict[str, None] = {}
+    for base in protocol.__mro__:
+        if base in (object, Protocol, Generic) or not getattr(base, "_is_protocol", False):
+            continue
+        names.update((n, None) for n, v in vars(base).items()
+                     if inspect.isfunction(v) and not n.startswith("_"))
+    return tuple(names)
+
+
+def check_protocol(cls: type[Any], group: str, name: str) -> None:
+    """Refuse a plugin class without every method of its stage's Protocol."""
+    stage = next((s for s in STAGES if s.group == group), None)
+    if stage is None:
+        return
+    missing = [m for m in protocol_methods(stage.protocol) if not callable(getattr(cls, m, None))]
+    if missing:
+        raise PluginNotFoundError(
+            f"{group} plugin {name!r} ({getattr(cls, '__qualname__', cls)}) is not a "
+            f"{stage.protocol.__name__}: it has no {', '.join(missing)} method"
+            f"{'s' if len(missing) > 1 else ''}")
 
 
 def params_model(cls: type[Any]) -> type[BaseModel]:

@@ -85,3 +85,80 @@ def test_an_outside_plugin_is_chosen_in_config_and_validated(plugin_site, tmp_pa
                   env={"PYTHONPATH": str(plugin_site)})
     assert bad.code == 2
     assert "stability.params.margin" in bad.stderr
+
+
+class _Entry:
+    """An installed entry point whose class is given (no package needs installing)."""
+
+    def __init__(self, name: str, cls: type) -> None:
+        self.name, self.value, self.dist, self._cls = name, "x:y", None, cls
+
+    def load(self) -> type:
+        return self._cls
+
+
+def test_a_plugin_without_its_stage_protocols_method_fails_when_it_loads(monkeypatch):
+    class NotAChecker:
+        name = "broken"
+
+        def verify(self, design):  # the verb of StabilityChecker is ``check``
+            return None
+
+    monkeypatch.setattr(registry, "_entry_points", lambda group: [_Entry("broken", NotAChecker)])
+    with pytest.raises(PluginNotFoundError) as info:
+        registry.load_class("stability", "broken")
+    message = str(info.value)
+    assert "\n" not in message
+    assert "p2p.stability plugin 'broken'" in message and "StabilityChecker" in message
+    assert "no check method" in message
+
+
+def test_a_robot_backend_names_every_method_it_lacks(monkeypatch):
+    class HalfARobot:
+        def world(self, design):
+            return None
+
+    monkeypatch.setattr(registry, "_entry_points", lambda group: [_Entry("half", HalfARobot)])
+    with pytest.raises(PluginNotFoundError, match="no execute method"):
+        registry.create("robot", "half")
+
+
+def test_every_installed_plugin_satisfies_its_stage_protocol():
+    for plugin in registry.installed():
+        registry.load_class(plugin.group, plugin.name)  # raises for one that does not
+
+
+def test_a_plugin_of_another_api_version_fails_to_load_and_says_both(monkeypatch):
+    class Future:
+        API_VERSION = 2
+
+        def check(self, design, request=None):
+            return None
+
+    monkeypatch.setattr(registry, "_entry_points", lambda group: [_Entry("future", Future)])
+    with pytest.raises(PluginNotFoundError, match="plugin API 2, this p2p has 1"):
+        registry.load_class("stability", "future")
+
+
+def test_a_constructor_that_takes_a_stage_gets_that_stages_plugin(monkeypatch):
+    class Ranker:
+        def __init__(self, params, *, stability=None):
+            self.stability = stability
+
+        def rank(self, prompt, candidates):
+            return None
+
+    class Plain:
+        def __init__(self, params):
+            pass
+
+        def rank(self, prompt, candidates):
+            return None
+
+    built = []
+    monkeypatch.setattr(registry, "_entry_points",
+                        lambda group: [_Entry("takes", Ranker), _Entry("plain", Plain)])
+    inject = {"stability": lambda: built.append(1) or "the run's checker"}
+    assert registry.create("ranker", "takes", inject=inject).stability == "the run's checker"
+    registry.create("ranker", "plain", inject=inject)
+    assert built == [1]  # a constructor that does not take it never builds it
