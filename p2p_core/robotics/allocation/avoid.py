@@ -19,6 +19,7 @@ from p2p_core.artifacts.motion import MotionPlan
 from p2p_core.artifacts.taskplan import AvoidedChoice, SkillCall, StepIssue, TaskPlan
 from p2p_core.robotics.allocation.choices import PlaceChoice, SupportChoice, confirmed_blocks
 from p2p_core.robotics.allocation.problem import Problem
+from p2p_core.robotics.skill_sets import SUPPORT_SKILLS
 
 
 def avoided_choice(plan: TaskPlan, motion: MotionPlan,
@@ -86,7 +87,7 @@ def _choice_of(call: SkillCall, plan: TaskPlan) -> AvoidedChoice | None:
     if step is None:
         return None
     base = {"step": call.step, "arm": call.arm}
-    if call.skill in ("support_bottom", "support_top"):
+    if call.skill in SUPPORT_SKILLS:
         return AvoidedChoice(kind="support", grasp=call.grasp, **base)
     if call.skill in ("place_down", "place_up"):
         return AvoidedChoice(kind="place", grasp=call.grasp, **base)

@@ -24,6 +24,7 @@ from p2p_core.bricks import BrickDesign
 from p2p_core.robotics.allocation.problem import Geometry
 from p2p_core.robotics.cell import Workcell
 from p2p_core.robotics.placement import BrickPose, Grasp
+from p2p_core.robotics.skill_sets import SUPPORT_SKILLS
 from p2p_core.robotics.spatial import Array, pose_errors, quaternion_to_matrix
 
 POSITION_TOLERANCE_M = 1e-4
@@ -159,7 +160,7 @@ def _expected(plan: TaskPlan, design: BrickDesign, sequence: AssemblySequence, g
     held = seq_step.support if step.press_option is None else (
         seq_step.press_options[step.press_option].support
         if 0 <= step.press_option < len(seq_step.press_options) else None)
-    if skill in ("support_top", "support_bottom") and held is not None:
+    if skill in SUPPORT_SKILLS and held is not None:
         s = held
         cell_xyz = (s.x + offset[0], s.y + offset[1], s.z)
         return geometry.on_cell(skill, cell_xyz, (call.grasp or 0) // 7)
