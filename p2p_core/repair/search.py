@@ -35,6 +35,7 @@ FindOrder = Callable[[BrickDesign], AssemblySequence]
 # tried before the time budget ran out", "every order that places it fails") name every brick
 # left in the deepest sub-structure and say nothing about where the trouble is.
 _PRESS = "pressing it in breaks"
+_HANGS = "hangs:"  # below the lowest place-up layer with nothing under it: a prop grounds it
 _FALLS = "without it the structure falls"
 
 
@@ -49,9 +50,9 @@ class RepairSettings:
 
 
 def targets_of(sequence: AssemblySequence) -> list[int]:
-    """The bricks an edit should be made for: those whose press fails, else those whose
-    removal breaks the structure."""
-    press = [u.brick for u in sequence.unplaceable if u.reason.startswith(_PRESS)]
+    """The bricks an edit should be made for: those whose press fails or that hang with
+    nothing under them, else those whose removal breaks the structure."""
+    press = [u.brick for u in sequence.unplaceable if u.reason.startswith((_PRESS, _HANGS))]
     if press:
         return press
     return [u.brick for u in sequence.unplaceable if u.reason.startswith(_FALLS)]

@@ -6,15 +6,19 @@ from __future__ import annotations
 
 from p2p_core.sequencing.evaluator import Outcome
 from p2p_core.sequencing.record import NO_ROOM, PRESS_FAILS, Reason, SearchRecord
-from p2p_core.sequencing.relations import Relations, bits
+from p2p_core.sequencing.relations import Relations, bits, mask_of
+
+# A brick below the lowest place-up layer with no chain of bricks under it down to the plate
+# (or a fixed brick): pressed down it rests on nothing, and no tool presses it up.
+HANGS = "hangs: "
 
 
 def never_placeable(rel: Relations) -> list[tuple[int, str]]:
     """Bricks no order can place: a fixed brick covers them from above, and place-up is
     ruled out for good (too near the plate, a fixed brick in the room under them, or
-    nothing above that could hold them)."""
-    found = []
-    for brick in bits(rel.movable):
+    nothing above that could hold them); or they hang below the lowest place-up layer."""
+    found = hanging(rel)
+    for brick in bits(rel.movable & ~mask_of(b for b, _ in found)):
         above = rel.over[brick] & rel.fixed
         if not above:
             continue
@@ -23,6 +27,27 @@ def never_placeable(rel: Relations) -> list[tuple[int, str]]:
             found.append((brick, f"sealed: fixed bricks {_names(above)} are above it and "
                                  f"{no_up}, so no tool can press it in"))
     return found
+
+
+def hanging(rel: Relations) -> list[tuple[int, str]]:
+    """Movable bricks under ``rel.place_up_min_layer`` that no chain of bricks below them
+    joins to the plate or to a fixed brick.
+
+    Such a brick can only be pressed down (place-up starts at that layer), and a brick
+    pressed down has every cell above it empty, so it is held only by what lies under it.
+    What lies under it is lower still, so it too was pressed down onto something under it:
+    each brick in the chain needs one below it placed before, down to the plate. With no
+    such chain every order fails, whatever the force model says; one proof instead of a
+    search that tries the brick in every sub-structure until the budget runs out.
+    """
+    grounded = rel.fixed
+    for brick in sorted(range(rel.n), key=lambda b: rel.z[b]):
+        if rel.z[brick] == 0 or rel.rests_on[brick] & grounded:
+            grounded |= 1 << brick
+    low = rel.place_up_min_layer
+    return [(brick, f"{HANGS}no chain of bricks under it reaches the plate, so pressed "
+                    f"down it rests on nothing, and no tool presses up under layer {low}")
+            for brick in bits(rel.movable & ~grounded) if rel.z[brick] < low]
 
 
 def _why_never_up(rel: Relations, brick: int) -> str:
