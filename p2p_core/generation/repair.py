@@ -38,17 +38,17 @@ def floating_components(bricks: list[Brick]) -> list[list[int]]:
     return DesignGeometry(BrickDesign(bricks=tuple(bricks))).floating()
 
 
-def region_around(bricks: list[Brick], seeds: Iterable[int]) -> set[int]:
-    """The seed bricks plus every movable brick within the margin, one layer above and
-    below (a fixed pedestal brick is never re-bricked)."""
+def region_around(bricks: list[Brick], seeds: Iterable[int], margin: int = REGION_MARGIN,
+                  layers: int = 1) -> set[int]:
+    """The seed bricks plus every movable brick within ``margin`` studs, ``layers`` layers
+    above and below (a fixed pedestal brick is never re-bricked)."""
     boxes = [bricks[i] for i in seeds]
     chosen: set[int] = set()
     for index, other in enumerate(bricks):
         for b in boxes:
-            if not other.fixed and abs(other.z - b.z) <= 1 and (
-                other.x < b.x + b.h + REGION_MARGIN and b.x - REGION_MARGIN < other.x + other.h
-                and other.y < b.y + b.w + REGION_MARGIN
-                and b.y - REGION_MARGIN < other.y + other.w
+            if not other.fixed and abs(other.z - b.z) <= layers and (
+                other.x < b.x + b.h + margin and b.x - margin < other.x + other.h
+                and other.y < b.y + b.w + margin and b.y - margin < other.y + other.w
             ):
                 chosen.add(index)
                 break

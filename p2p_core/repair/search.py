@@ -24,7 +24,7 @@ import numpy as np
 from p2p_core.artifacts.repair import EditKind, RepairEdit, RepairReport
 from p2p_core.artifacts.sequence import AssemblySequence
 from p2p_core.bricks import Brick, BrickDesign, Inventory
-from p2p_core.generation.repair import region_around, retile_region
+from p2p_core.generation.repair import REGION_MARGIN, region_around, retile_region
 from p2p_core.repair.changes import change_between
 from p2p_core.repair.props import props_for
 from p2p_core.search_clock import search_seconds
@@ -110,16 +110,18 @@ class _Repair:
             retiled = self.retile(bricks, sequence, targets)
             if retiled is not None:
                 return retiled
-        if not self.settings.props:
-            return None
-        propped = self.prop(bricks, targets)
-        if propped is None:
-            return None
-        return propped, self.order(propped)
+        propped = self.prop(bricks, targets) if self.settings.props else None
+        if propped is not None:
+            return propped, self.order(propped)
+        if round_ > 1 and self.settings.retile:
+            # no prop fits in the share: a wider region laid out afresh, keeping the voxels
+            return self.retile(bricks, sequence, targets, widen=round_ - 1)
+        return None
 
-    def retile(self, bricks: list[Brick], sequence: AssemblySequence,
-               targets: list[int]) -> tuple[list[Brick], AssemblySequence] | None:
-        region = region_around(bricks, targets)
+    def retile(self, bricks: list[Brick], sequence: AssemblySequence, targets: list[int],
+               widen: int = 0) -> tuple[list[Brick], AssemblySequence] | None:
+        region = region_around(bricks, targets, margin=REGION_MARGIN * (1 + widen),
+                               layers=1 + widen)
         retiled, _ = retile_region(bricks, region, self.inventory, self.rng, self.shape)
         if not self._within_share(retiled):
             return None
@@ -138,12 +140,12 @@ class _Repair:
         pairs = self.inventory.type_of(1, 2) is not None
         propped = list(bricks)
         used = []
-        for target in chosen:
+        for target in chosen:  # lowest first, each only while the share allows it
             added = props_for(propped, target, self.shape, pairs)
-            if added:
+            if added and self._within_share([*propped, *added]):
                 propped.extend(added)
                 used.append(target)
-        if not used or not self._within_share(propped):
+        if not used:
             return None
         self.tried += 1
         self._record("prop", bricks, propped, used,

@@ -115,3 +115,22 @@ def test_change_counts_are_exact(design: BrickDesign) -> None:
     assert grown.bricks_added == 1 and grown.bricks_removed == 1
     assert grown.voxels_added == 1
     assert grown.voxels_removed == design.bricks[0].h * design.bricks[0].w
+
+
+def test_props_for_part_of_the_targets_are_made_when_all_would_be_too_many(
+        checker: PiqpStability) -> None:
+    # nelegolizer's tower: its two top bricks bridge a gap whose columns are hollow for three
+    # layers; props under both (6 bricks) exceed a quarter of 22 bricks, props under the first
+    # (3) do not, and with them the second one's press holds too.
+    from p2p_core.formats import load_design
+
+    from p2p_test_support import structure_path
+
+    tower = load_design(structure_path("nelegolizer_tower")).design
+    rules = SearchSettings(**{**CELL.__dict__, "place_up_min_layer": 7})
+    report = repair_design(tower, lambda d: sequence_design(d, checker, 0, rules),
+                           DEFAULT_INVENTORY, 0, RepairSettings(max_share_changed=0.25))
+    assert report.buildable and report.repaired
+    assert [e.kind for e in report.edits] == ["prop"]
+    assert report.bricks_changed == 3 and report.share_changed <= 0.25
+    assert report.design.bricks[:len(tower.bricks)] == tower.bricks
