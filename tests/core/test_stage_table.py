@@ -10,7 +10,7 @@ from p2p_core.stage_table import CHAIN, CONFIGURED, STAGES, spec
 
 
 def test_every_stage_has_a_registry_group_and_every_configured_one_a_config_key() -> None:
-    assert registry.GROUPS == {s.name: s.group for s in STAGES}
+    assert {s.name: s.group for s in STAGES} == registry.GROUPS
     stage_fields = {name for name, field in P2PConfig.model_fields.items()
                     if "PluginChoice" in str(field.annotation)}
     assert stage_fields == set(CONFIGURED)
