@@ -83,7 +83,7 @@ def test_a_heavy_load_from_the_command_line_breaks_a_cantilever(p2p, tmp_path):
     (("--load", "1,2,3,-1"), "--load"),
     (("--load", "1,2,3,0.1,2y2"), "footprint"),
     (("--support", "1,2,0"), "layer 1"),
-    (("--solver", "gurobi"), "installed: connectivity, highs, piqp"),
+    (("--solver", "gurobi"), "installed: connectivity, highs, lp, piqp"),
 ])
 def test_bad_arguments_exit_2_with_one_line(p2p, args, message):
     result = p2p("stability", structure_path("apexmr_cliff"), *args)
