@@ -28,6 +28,7 @@ from p2p_core.generation.repair import REGION_MARGIN, region_around, retile_regi
 from p2p_core.repair.changes import change_between
 from p2p_core.repair.props import props_for
 from p2p_core.search_clock import search_seconds
+from p2p_core.sequencing.search_reasons import HANGS  # a prop grounds a hanging brick
 
 FindOrder = Callable[[BrickDesign], AssemblySequence]
 
@@ -35,7 +36,6 @@ FindOrder = Callable[[BrickDesign], AssemblySequence]
 # tried before the time budget ran out", "every order that places it fails") name every brick
 # left in the deepest sub-structure and say nothing about where the trouble is.
 _PRESS = "pressing it in breaks"
-_HANGS = "hangs:"  # below the lowest place-up layer with nothing under it: a prop grounds it
 _FALLS = "without it the structure falls"
 
 
@@ -52,7 +52,7 @@ class RepairSettings:
 def targets_of(sequence: AssemblySequence) -> list[int]:
     """The bricks an edit should be made for: those whose press fails or that hang with
     nothing under them, else those whose removal breaks the structure."""
-    press = [u.brick for u in sequence.unplaceable if u.reason.startswith((_PRESS, _HANGS))]
+    press = [u.brick for u in sequence.unplaceable if u.reason.startswith((_PRESS, HANGS))]
     if press:
         return press
     return [u.brick for u in sequence.unplaceable if u.reason.startswith(_FALLS)]
