@@ -110,3 +110,4 @@ def test_cli_bad_sequence_is_one_line_and_exit_2(tmp_path):
     assert len(result.stderr.strip().splitlines()) == 1 and "brick 50" in result.stderr
     missing = run_cli("allocate", structure_path("apexmr_tower"), "--cell", "nope")
     assert missing.code == 2 and "no cell named" in missing.stderr
+    assert len(missing.stderr.strip().splitlines()) == 1  # no deprecation line: --cell is the run's

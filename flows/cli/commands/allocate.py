@@ -11,6 +11,7 @@ from p2p_core import registry
 from p2p_core.artifacts import AssemblySequence, TaskPlan
 from p2p_core.bricks import BrickDesign
 from p2p_core.robotics.allocation import file_order_sequence
+from p2p_core.robotics.workcell_settings import WorkcellSettings
 from p2p_flows.cli.arguments import seconds
 from p2p_flows.cli.common import add_config_arguments, add_design_argument, read_config, read_design
 from p2p_flows.cli.out_paths import check_output_file
@@ -27,8 +28,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="an AssemblySequence artifact file to allocate (instead of running a sequencer)",
     )
     parser.add_argument("--cell", default=None,
-                        help="cell YAML or name in configs/cells/ (default: the allocator's "
-                             "params, gp4_dual)")
+                        help="the run's workcell: a cell YAML, or the name of a cell shipped "
+                             "with p2p (sets workcell.cell; default: the config's, gp4_dual)")
     parser.add_argument("--time-limit", type=seconds, default=None, metavar="S",
                         help="MILP time limit in seconds")
     parser.add_argument("--out", type=Path, default=None, metavar="PLAN.json",
@@ -62,8 +63,6 @@ def obtain_sequence(design: BrickDesign, args: argparse.Namespace, stages: Stage
 
 def _allocator_params(args: argparse.Namespace) -> dict[str, Any]:
     params: dict[str, Any] = {}
-    if args.cell is not None:
-        params["cell"] = args.cell
     if args.time_limit is not None:
         params["time_limit_s"] = args.time_limit
     return params
@@ -130,6 +129,8 @@ def _human(data: dict[str, Any]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     config = read_config(args)
+    if args.cell is not None:
+        config = config.model_copy(update={"workcell": WorkcellSettings(cell=args.cell)})
     if args.out is not None:
         check_output_file(args.out, "--out")
     design = read_design(args, config).design
