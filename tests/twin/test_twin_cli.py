@@ -75,6 +75,14 @@ def test_simulate_bad_input_exits_2(plan_dir: Path, tmp_path: Path, args: list[s
     assert len(result.stderr.strip().splitlines()[-1]) > 0 and result.stdout == ""
 
 
+def test_simulate_runs_in_the_configured_workcell(plan_dir: Path, tmp_path: Path) -> None:
+    result = run_cli("simulate", plan_dir, "--out", tmp_path / "r.json",
+                     "--set", f"workcell.cell={tmp_path / 'no_such_cell.yaml'}")
+    assert result.code == 2 and result.stdout == ""
+    assert "no_such_cell.yaml" in result.stderr and "does not exist" in result.stderr
+    assert not (tmp_path / "r.json").exists()
+
+
 def test_simulate_a_folder_without_a_plan_exits_2(tmp_path: Path) -> None:
     result = run_cli("simulate", tmp_path)
     assert result.code == 2 and "no MotionPlan" in result.stderr

@@ -107,10 +107,12 @@ def run(args: argparse.Namespace) -> int:
     if choice.name != "trajectory-export" and (args.export is not None):
         raise InputError("--export is an option of the trajectory-export backend")
     robot = PluginChoice(name=choice.name, params=backend_params(choice, args, plan))
-    backend = Stages(config.model_copy(update={"robot": robot}),
-                     needed_by="this command").plugin("robot")
     seed = args.seed if args.seed is not None else config.run.seed
-    report: ExecutionReport = backend.execute(plan.design, plan.motion, plan.tpg, seed)
+    run_settings = config.run.model_copy(update={"seed": seed})
+    stages = Stages(config.model_copy(update={"robot": robot, "run": run_settings}),
+                    needed_by="this command")
+    # through Stages, as in a run: the robot gets the run's workcell (workcell.cell)
+    report: ExecutionReport = stages.execute(plan.design, plan.motion, plan.tpg)
     out = args.out if args.out is not None else plan.folder / (SIMULATION.file or "")
     report.save(out)
     _record(plan, out, report)
