@@ -13,6 +13,7 @@ import threading
 from pathlib import Path
 
 from p2p_core.errors import InputError
+from p2p_core.run_folder import inside as path_inside
 from p2p_core.runs import new_run_dir
 
 RUN_ID = re.compile(r"^[0-9]{8}-[0-9]{6}-[a-z0-9][a-z0-9-]{0,60}$")
@@ -50,6 +51,5 @@ class RunStore:
 
 def inside(run_dir: Path, relative: str) -> Path | None:
     """``run_dir / relative`` if that is a file inside the run folder, else None."""
-    base = run_dir.resolve()
-    path = (base / relative).resolve()
-    return path if path.is_relative_to(base) and path.is_file() else None
+    path = path_inside(run_dir, relative)
+    return path if path is not None and path.is_file() else None
