@@ -68,6 +68,29 @@ def shape_of(design: BrickDesign) -> tuple[int, int, int]:
     return (max(world.x, extent[0]), max(world.y, extent[1]), max(world.z, extent[2]))
 
 
+@dataclass(frozen=True)
+class _Trial:
+    """An edit made and judged: the bricks after it and the sequencer's answer for them."""
+
+    kind: EditKind
+    bricks: list[Brick]
+    trial: AssemblySequence
+    targets: list[int]
+    note: str
+
+
+def _better(retiled: _Trial | None, propped: _Trial | None) -> _Trial | None:
+    """The edit to keep of a round's two: one with an order, else the one that leaves fewer
+    bricks stuck; on a tie the re-tiling, which keeps the voxels."""
+    if retiled is None or propped is None:
+        return retiled or propped
+    return propped if _rank(propped) < _rank(retiled) else retiled
+
+
+def _rank(edit: _Trial) -> tuple[bool, int]:
+    return not edit.trial.found, len(targets_of(edit.trial))
+
+
 class _Repair:
     def __init__(self, design: BrickDesign, find_order: FindOrder, inventory: Inventory,
                  rng: np.random.Generator, settings: RepairSettings):
@@ -106,20 +129,23 @@ class _Repair:
 
     def edit(self, bricks: list[Brick], sequence: AssemblySequence, targets: list[int],
              round_: int) -> tuple[list[Brick], AssemblySequence] | None:
-        if round_ == 1 and self.settings.retile:
-            retiled = self.retile(bricks, sequence, targets)
-            if retiled is not None:
-                return retiled
-        propped = self.prop(bricks, targets) if self.settings.props else None
-        if propped is not None:
-            return propped, self.order(propped)
-        if round_ > 1 and self.settings.retile:
+        retiled = (self.retile(bricks, targets) if round_ == 1 and self.settings.retile
+                   else None)
+        propped = None
+        if self.settings.props and not (retiled is not None and retiled.trial.found):
+            propped = self.prop(bricks, targets)
+        if propped is None and retiled is None and round_ > 1 and self.settings.retile:
             # no prop fits in the share: a wider region laid out afresh, keeping the voxels
-            return self.retile(bricks, sequence, targets, widen=round_ - 1)
-        return None
+            retiled = self.retile(bricks, targets, widen=round_ - 1)
+        chosen = _better(retiled, propped)
+        if chosen is None:
+            return None
+        self._record(chosen.kind, bricks, chosen.bricks, chosen.targets, chosen.note)
+        return chosen.bricks, chosen.trial
 
-    def retile(self, bricks: list[Brick], sequence: AssemblySequence, targets: list[int],
-               widen: int = 0) -> tuple[list[Brick], AssemblySequence] | None:
+    def retile(self, bricks: list[Brick], targets: list[int], widen: int = 0) -> _Trial | None:
+        """The region around ``targets`` laid out afresh, when that is better: an order, or
+        fewer (but some) bricks stuck."""
         region = region_around(bricks, targets, margin=REGION_MARGIN * (1 + widen),
                                layers=1 + widen)
         retiled, _ = retile_region(bricks, region, self.inventory, self.rng, self.shape)
@@ -129,11 +155,10 @@ class _Repair:
         trial = self.order(retiled)
         if not trial.found and not 0 < len(targets_of(trial)) < len(targets):
             return None  # no better: as many bricks stuck, or it broke the design
-        self._record("retile", bricks, retiled, targets,
-                     f"re-tiled {len(region)} bricks around the unplaceable ones")
-        return retiled, trial
+        return _Trial("retile", retiled, trial, targets,
+                      f"re-tiled {len(region)} bricks around the unplaceable ones")
 
-    def prop(self, bricks: list[Brick], targets: list[int]) -> list[Brick] | None:
+    def prop(self, bricks: list[Brick], targets: list[int]) -> _Trial | None:
         chosen = sorted(targets, key=lambda k: (bricks[k].z, k))[:self.settings.targets_per_round]
         if self.inventory.type_of(1, 1) is None:
             return None
@@ -148,9 +173,8 @@ class _Repair:
         if not used:
             return None
         self.tried += 1
-        self._record("prop", bricks, propped, used,
-                     f"props under bricks {', '.join(map(str, used))}")
-        return propped
+        return _Trial("prop", propped, self.order(propped), used,
+                      f"props under bricks {', '.join(map(str, used))}")
 
     def _within_share(self, bricks: list[Brick]) -> bool:
         change = change_between(self.original.bricks, bricks)

@@ -134,3 +134,29 @@ def test_props_for_part_of_the_targets_are_made_when_all_would_be_too_many(
     assert [e.kind for e in report.edits] == ["prop"]
     assert report.bricks_changed == 3 and report.share_changed <= 0.25
     assert report.design.bricks[:len(tower.bricks)] == tower.bricks
+
+
+def test_a_round_keeps_the_props_when_they_leave_fewer_bricks_stuck_than_the_retile() -> None:
+    # A scripted sequencer: the design as given has two hanging bricks, any other layout of
+    # the same voxels one, and a design with props an order. The first round judges both
+    # edits and keeps the props (fewer stuck: none), so the report has one edit, not a
+    # re-tiling that a prop round then had to follow.
+    from p2p_core.artifacts.sequence import AssemblySequence, UnplaceableBrick
+
+    design = BrickDesign(bricks=(
+        Brick(h=2, w=6, x=0, y=0, z=0), Brick(h=2, w=6, x=0, y=0, z=1),
+        Brick(h=1, w=1, x=0, y=0, z=3), Brick(h=1, w=1, x=1, y=5, z=3)))
+    voxels = sum(b.h * b.w for b in design.bricks)
+
+    def scripted(candidate: BrickDesign) -> AssemblySequence:
+        if sum(b.h * b.w for b in candidate.bricks) > voxels:
+            return AssemblySequence(found=True)
+        stuck = (2, 3) if candidate.bricks == design.bricks else (2,)
+        return AssemblySequence(found=False, reason="some bricks can be placed in no order",
+                                unplaceable=tuple(UnplaceableBrick(brick=k, reason="hangs: x")
+                                                  for k in stuck))
+
+    report = repair_design(design, scripted, DEFAULT_INVENTORY, 0,
+                           RepairSettings(max_share_changed=1.0))
+    assert report.buildable and [e.kind for e in report.edits] == ["prop"]
+    assert report.sequencer_calls == 3  # the original, the retile, the props
